@@ -11,6 +11,7 @@ from railcorr import contact, geometry
 from railcorr._core import __version__
 from railcorr.errors import RailcorrError, ScenarioError
 from railcorr.evolution import evolve
+from railcorr.growth import growth
 from railcorr.passage import run
 from railcorr.receptance import receptance
 from railcorr.scenario import Scenario, load_scenario
@@ -24,6 +25,7 @@ __all__ = [
     "contact",
     "evolve",
     "geometry",
+    "growth",
     "load_scenario",
     "receptance",
     "run",

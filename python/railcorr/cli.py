@@ -106,6 +106,65 @@ def run(
 
 
 @app.command()
+def growth(
+    scenario: ScenarioArg = "jin2006-growth",
+    out: OutOpt = Path("out-growth"),
+    seeds: Annotated[
+        list[int] | None,
+        typer.Option(
+            "--seed",
+            help="roughness.seed of a run (repeat for several; default the scenario's seed and "
+            "the next two).",
+        ),
+    ] = None,
+    passages: Annotated[int, typer.Option(min=1, help="Passages of each run.")] = 1,
+    band_min: Annotated[
+        float, typer.Option(help="Lowest one-third-octave band centre (m of wavelength).")
+    ] = 0.01,
+    band_max: Annotated[
+        float, typer.Option(help="Highest one-third-octave band centre (m of wavelength).")
+    ] = 1.0,
+    reference: Annotated[
+        bool,
+        typer.Option(help="Run smooth rails too and take their wear off every run's."),
+    ] = True,
+    receptance: Annotated[
+        bool,
+        typer.Option(
+            help="Compute the track receptance for its peaks and the coupled "
+            "wheel/track resonances marked on the figures."
+        ),
+    ] = True,
+    start: Annotated[
+        float | None,
+        typer.Option(help="Bogie distance along the track where each passage starts (m)."),
+    ] = None,
+    end: Annotated[
+        float | None,
+        typer.Option(help="Bogie distance along the track where each passage stops (m)."),
+    ] = None,
+) -> None:
+    """Growth-rate spectrum: from the scenario's seeded broadband roughness (or its
+    single-wavelength corrugation), passages with wear; per one-third-octave band of wavelength
+    the in-phase wear per passage / roughness (> 0: the band grows), its phase, per wheel and
+    rail, spread over the seeds. Writes OUT/growth.nc, figures and OUT/report.html."""
+    from railcorr.commands.growth import growth_command
+
+    growth_command(
+        scenario,
+        out,
+        console,
+        seeds=seeds or None,
+        passages=passages,
+        bands=(band_min, band_max),
+        reference=reference,
+        receptance=receptance,
+        start=start,
+        end=end,
+    )
+
+
+@app.command()
 def contact(
     case: Annotated[Path, typer.Argument(help="A rolling-contact case (TOML).")],
     out: OutOpt = Path("out-contact"),

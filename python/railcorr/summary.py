@@ -448,8 +448,70 @@ def _load_amplitude(ds: xr.Dataset):
     return res[0], res[1]
 
 
+def growth_summary(ds: xr.Dataset) -> Summary:
+    """The summary of a growth-rate spectrum: the runs, which bands are resolvable (and why not),
+    the growth rate per band per wheel and rail (mean ± spread over the seeds), the band that
+    grows fastest per wheel, the track's frequencies."""
+    out = Summary()
+    seeds = ds.sizes["seed"]
+    out.lines.append(
+        f"growth-rate spectrum from {seeds} run{'s' if seeds > 1 else ''} (roughness.seed "
+        f"{ds.attrs.get('seeds', '')}) of {ds.sizes['passage']} passage(s)"
+        + (", the smooth-rail reference's wear taken off" if ds.attrs.get("reference") else "")
+    )
+    out.lines.append(str(ds.attrs.get("definition", "")))
+    out.lines.append(str(ds.attrs.get("resolution", "")))
+    ok = ds["resolvable"].values.astype(bool)
+    lam = ds["band"].values
+    bad = [
+        f"{c * 1e3:.3g} mm ({w})"
+        for c, w, o in zip(lam, ds["unresolved_because"].values, ok, strict=True)
+        if not o
+    ]
+    if bad:
+        out.lines.append("not resolvable: " + "; ".join(bad))
+    if not ok.any():
+        out.warnings.append("no band is resolvable: lengthen wear.zone_length or refine the grid")
+        return out
+    p = ds["passage"].values[0]
+    cols = tuple(f"{c * 1e3:.3g}" for c in lam[ok])
+    for who, sfx, names in (
+        ("wheel", "", [f"wheel {w}" for w in ds["wheel"].values]),
+        ("rail", "_rail", [f"rail {r}" for r in ds["rail"].values]),
+    ):
+        m = ds[f"growth{sfx}_mean"].sel(passage=p).transpose(who, "band").values[:, ok]
+        sd = ds[f"growth{sfx}_std"].sel(passage=p).transpose(who, "band").values[:, ok]
+        t = Table(f"growth rate per passage x 1e9 per {who} (passage {p}; band centre, mm)", cols)
+        for i, n in enumerate(names):
+            t.rows.append((f"{n} mean", list(m[i] * 1e9)))
+            if seeds > 1:
+                t.rows.append((f"{n} std", list(sd[i] * 1e9)))
+        out.tables.append(t)
+        if who == "wheel":
+            for i, n in enumerate(names):
+                j = int(np.nanargmax(m[i])) if np.isfinite(m[i]).any() else None
+                if j is not None:
+                    f = float(ds["passing_frequency"].values[ok][j])
+                    out.lines.append(
+                        f"{n}: fastest-growing band {lam[ok][j] * 1e3:.3g} mm ({f:.0f} Hz), "
+                        f"growth {m[i][j]:.3g} per passage"
+                    )
+    marks = [
+        ("sleeper passing", "sleeper_passing_hz"),
+        ("vertical pinned-pinned", "pinned_pinned_vertical_hz"),
+        ("vertical pinned-pinned (closed form)", "pinned_pinned_closed_form_vertical_hz"),
+        ("coupled wheel/track resonances", "coupled_resonances_hz"),
+    ]
+    for label, attr in marks:
+        if attr in ds.attrs:
+            v = np.atleast_1d(np.asarray(ds.attrs[attr], dtype=float))
+            out.lines.append(f"{label}: " + ", ".join(f"{x:.0f}" for x in v) + " Hz")
+    return out
+
+
 SUMMARIES = {
     "passage": passage_summary,
+    "growth": growth_summary,
     "evolution": evolution_summary,
     "receptance": receptance_summary,
     "sweep": sweep_summary,
@@ -469,6 +531,7 @@ __all__ = [
     "Summary",
     "Table",
     "evolution_summary",
+    "growth_summary",
     "passage_summary",
     "receptance_summary",
     "summary_of",

@@ -4,9 +4,11 @@ default, or any running Dask scheduler).
 A sweep file (TOML)::
 
     scenario = "jin2006"        # preset name or scenario file (relative to the sweep file)
-    kind = "passage"            # what runs at each point: "receptance", "passage", "evolution"
+    kind = "passage"            # what runs at each point: "receptance", "passage", "evolution",
+                                # "growth"
     [options]                   # options of the kind (passage: start, end, table, shift_lead;
-                                # evolution: passages, start, end, table)
+                                # evolution: passages, start, end, table; growth: seeds,
+                                # passages, bands, reference, start, end)
     start = 88.0                # m, bogie distance where each passage starts
     end = 94.0                  # m, and where it stops
     [grid]                      # every combination of these (each key a dimension)
@@ -335,6 +337,74 @@ register(
     )
 )
 
+
+def _growth_run(sc: Scenario, options: dict[str, Any]) -> xr.Dataset:
+    from railcorr.growth import growth
+
+    kw = {k: options[k] for k in ("start", "end") if options.get(k) is not None}
+    if options.get("seeds") is not None:
+        kw["seeds"] = [int(s) for s in options["seeds"]]
+    if options.get("bands") is not None:
+        kw["bands"] = (float(options["bands"][0]), float(options["bands"][1]))
+    return growth(
+        sc, passages=options.get("passages") or 1, reference=options.get("reference", True), **kw
+    )
+
+
+def _growth_reduce(ds: xr.Dataset) -> xr.Dataset:
+    # Per point: the growth rate per band (first passage) per wheel and rail, mean and spread
+    # over the seeds, the pooled phase; bands not resolvable are NaN.
+    p = ds["passage"].values[0]
+    keep = [
+        "growth_mean",
+        "growth_std",
+        "growth_pooled",
+        "phase_pooled",
+        "growth_rail_mean",
+        "growth_rail_std",
+        "growth_rail_pooled",
+        "phase_rail_pooled",
+    ]
+    out = ds[keep].sel(passage=p, drop=True)
+    out["resolvable"] = ds["resolvable"]
+    return out.drop_vars([c for c in out.coords if c not in ("band", "wheel", "rail")])
+
+
+def _seeds(v) -> str | None:
+    if v is None:
+        return None
+    ok = v and all(isinstance(x, int) and x >= 0 for x in v) and len(set(v)) == len(v)
+    return None if ok else "must be a list of distinct integers >= 0"
+
+
+def _bands(v) -> str | None:
+    if v is None:
+        return None
+    ok = len(v) == 2 and all(isinstance(x, int | float) for x in v) and 0 < v[0] < v[1]
+    return None if ok else "must be [lowest, highest] band centre in m, 0 < lowest < highest"
+
+
+register(
+    Kind(
+        "growth",
+        _growth_run,
+        _growth_reduce,
+        "growth.nc",
+        options={
+            "seeds": Option(list, "-", None, "roughness.seed of each run", _seeds),
+            "passages": Option(int, "-", None, "passages of each run (default 1)", _passages),
+            "bands": Option(list, "m", None, "[lowest, highest] band centre", _bands),
+            "reference": Option(bool, "-", None, "take a smooth-rail run's wear off"),
+            "start": Option(
+                float, "m", None, "bogie distance where each passage starts", _positive_distance
+            ),
+            "end": Option(
+                float, "m", None, "bogie distance where each passage stops", _positive_distance
+            ),
+        },
+    )
+)
+
 # ---------------------------------------------------------------- the sweep file
 
 
@@ -509,7 +579,7 @@ def _options(where: str, kind: Kind, given) -> dict[str, Any]:
         if v is not None:
             if opt.kind is float and isinstance(v, int) and not isinstance(v, bool):
                 v = float(v)
-            if not isinstance(v, opt.kind) or isinstance(v, bool):
+            if not isinstance(v, opt.kind) or (isinstance(v, bool) and opt.kind is not bool):
                 raise RailcorrError(
                     f"{where}: options.{key} = {v!r}: expected {opt.kind.__name__} ({opt.unit})"
                 )

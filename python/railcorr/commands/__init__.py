@@ -4,7 +4,8 @@ the physics modules know nothing of consoles, progress bars or figures, and the 
 of commands.
 
 - ``run``: ``railcorr run`` (one passage), ``receptance``: ``railcorr receptance``,
-  ``contact``: ``railcorr contact``, ``sweep``: ``railcorr sweep``, ``plot``: ``railcorr plot``.
+  ``contact``: ``railcorr contact``, ``sweep``: ``railcorr sweep``, ``plot``: ``railcorr plot``,
+  ``growth``: ``railcorr growth``.
 """
 
 from __future__ import annotations

@@ -26,8 +26,9 @@ MODULES = {
     "geometry": "railcorr.plots.geometry",
     "sweep": "railcorr.plots.sweep",
     "evolution": "railcorr.plots.evolution",
+    "growth": "railcorr.plots.growth",
 }
-"""The figure module of each kind of results (growth comes with the growth-rate spectrum)."""
+"""The figure module of each kind of results."""
 
 
 def figures(ds: xr.Dataset, kind: str | None = None) -> Figures:

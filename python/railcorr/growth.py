@@ -1,0 +1,729 @@
+"""The growth-rate spectrum of corrugation (not in the paper; issue 11; docs/model.md "Growth-rate
+spectrum"): which wavelengths of a broadband initial roughness the wear of one passage deepens
+and which it levels out.
+
+From an initial roughness (``[roughness]`` kind "spectrum", seeded; or a single-wavelength
+``[corrugation]``), passages are run with wear (``railcorr.evolve``) and, per one-third-octave
+band of wavelength, the new undulatory wear per passage is compared with the roughness it ran
+on: growth = Re(sum W R*) / sum |R|^2 over the band's wavenumbers (W, R the Fourier transforms of
+the wear depth and of the roughness depth along the rail, both depths, material missing > 0),
+phase = arg(sum W R*). Growth > 0: the wear deepens the roughness's troughs (the band grows);
+< 0: it levels them out. Per wheel and per rail; over several seeds (independent roughness
+realisations) for the statistical spread.
+
+With ``reference`` (default), one more passage on smooth rails (no roughness, no corrugation) is
+run and its wear taken off every run's: what remains is the wear the roughness causes (the
+sleeper-passing and curving wear of smooth rails does not correlate with the roughness but would
+add scatter to every band).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Callable, Sequence
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+from railcorr.errors import RailcorrError
+from railcorr.evolution import RAIL_OF_WHEEL, evolve, worn
+from railcorr.scenario import Scenario, load_scenario
+
+BANDS = (0.01, 1.0)
+"""Default band centres (m of wavelength): one-third octaves from 10 mm to 1 m."""
+
+THIRD = 10.0**0.05
+"""Ratio of a one-third-octave band's upper edge to its centre (base-10 series)."""
+
+MIN_WAVELENGTHS = 2.0 / (THIRD - 1.0 / THIRD)
+"""Wavelengths of the band centre the fully worn zone must hold (8.68) for the band to be
+resolvable along the rail: the Hann window's main lobe (+-2/L in 1/lambda for a zone of length
+L) is then no wider than the band (0.23/lambda)."""
+
+MIN_ELEMENTS = 4
+"""Grid elements (along the rail) per wavelength of the band's lower edge at least."""
+
+REFERENCE_SEED = -1
+"""The ``seed`` label of the smooth-rail reference run in the along-rail arrays."""
+
+
+# ---------------------------------------------------------------- the initial roughness
+
+
+def third_octave_bands(wavelength_min: float, wavelength_max: float) -> np.ndarray:
+    """One-third-octave bands of wavelength with centres 10^(n/10) m in [min, max]: rows (centre,
+    lower edge, upper edge), m. The engine's series (``excitation::third_octave_bands``)."""
+    n0 = math.ceil(10.0 * math.log10(wavelength_min) - 1e-9)
+    n1 = math.floor(10.0 * math.log10(wavelength_max) + 1e-9)
+    c = np.array([10.0 ** (n / 10.0) for n in range(n0, n1 + 1)])
+    return np.column_stack([c, c / THIRD, c * THIRD]) if c.size else np.zeros((0, 3))
+
+
+_M64 = (1 << 64) - 1
+
+
+class _SplitMix:
+    """SplitMix64 (Steele, Lea & Flood 2014), uniform in [0, 1): the engine's generator, bit
+    for bit (``excitation::SplitMix``)."""
+
+    def __init__(self, state: int) -> None:
+        self.state = state & _M64
+
+    def uniform(self) -> float:
+        self.state = (self.state + 0x9E3779B97F4A7C15) & _M64
+        z = self.state
+        z = ((z ^ (z >> 30)) * 0xBF58476D1CE4E5B9) & _M64
+        z = ((z ^ (z >> 27)) * 0x94D049BB133111EB) & _M64
+        z ^= z >> 31
+        return (z >> 11) / float(1 << 53)
+
+
+def roughness_components(r: dict, rail: int) -> np.ndarray:
+    """The cosines (amplitude m, wavenumber 1/m, phase rad) of the ``[roughness]`` spectrum of
+    engine rail `rail` (0 left, 1 right), as the engine synthesises them
+    (``excitation::synthesise``): per band of level L_b = L_ref + slope log10(c / lambda_ref)
+    (dB re 1 um), N cosines of amplitude 1 um 10^(L_b/20) sqrt(2/N), one in each of N equal
+    wavenumber sub-bands at a random point of it, with a random phase."""
+    n = int(r["components_per_band"])
+    rng = _SplitMix(int(r["seed"]) ^ ((0xA0761D6478BD642F * (rail + 1)) & _M64))
+    out = []
+    for c, lo, hi in third_octave_bands(r["wavelength_min"], r["wavelength_max"]):
+        level = r["level_reference"] + r["level_slope"] * math.log10(c / r["wavelength_reference"])
+        a = 1e-6 * 10.0 ** (level / 20.0) * math.sqrt(2.0 / n)
+        k_lo, k_hi = 2.0 * math.pi / hi, 2.0 * math.pi / lo
+        dk = (k_hi - k_lo) / n
+        for i in range(n):
+            k = k_lo + (i + rng.uniform()) * dk
+            out.append((a, k, 2.0 * math.pi * rng.uniform()))
+    return np.array(out).reshape(-1, 3)
+
+
+def _read_measured(path: str) -> tuple[np.ndarray, np.ndarray]:
+    s, w = [], []
+    for line in Path(path).read_text().splitlines():
+        line = line.strip()
+        if not line or line.startswith("#"):
+            continue
+        a, b = line.replace(",", " ").split()
+        s.append(float(a))
+        w.append(float(b))
+    return np.array(s), np.array(w)
+
+
+def initial_depth(sc: dict, rail: int, s: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """The initial vertical irregularity depth (m, material missing > 0; w_30 of Eq. 22 without
+    the dent) of engine rail `rail` (0 left, 1 right) on the grid s (m along the track) x y (m
+    across the head): the corrugation of Eq. 29 or 30 from the start of the transition and the
+    ``[roughness]`` (the engine's ``Excitation::initial``; the spectrum summed exactly here, the
+    engine interpolates its table to 1e-4 of the amplitude at lambda_min)."""
+    s = np.asarray(s, dtype=float)
+    y = np.asarray(y, dtype=float)
+    out = np.zeros((s.size, y.size))
+    c = sc["corrugation"]
+    x = s - sc["curve"]["tangent_length"]
+    on = (x >= 0.0)[:, None]
+    k = 2.0 * math.pi / c["wavelength"]
+    if c["kind"] == "cosine":
+        out += np.where(on, 0.5 * c["depth"] * (1.0 - np.cos(k * x))[:, None], 0.0)
+    elif c["kind"] == "cosine2d":
+        ky = 2.0 * math.pi / c["lateral_wavelength"]
+        across = 1.0 - np.sin(ky * y)
+        out += np.where(on, 0.25 * c["depth"] * np.outer(1.0 - np.sin(k * x), across), 0.0)
+    r = sc["roughness"]
+    if r["kind"] == "spectrum":
+        comps = roughness_components(r, rail)
+        v = np.zeros_like(s)
+        for a, kk, phi in comps:
+            v += a * np.cos(kk * s + phi)
+        out += np.where(s >= 0.0, v, 0.0)[:, None]
+    elif r["kind"] == "file":
+        high = 1 if sc["curve"]["direction"] == "left" else 0
+        f = r["file_high"] if rail == high else r["file_low"]
+        if f:
+            xs, ws = _read_measured(f)
+            out += np.interp(s, xs, ws, left=0.0, right=0.0)[:, None]
+    return out
+
+
+# ---------------------------------------------------------------- along the rail
+
+
+def _secant(ev: xr.Dataset) -> np.ndarray:
+    """1 / cos(theta) of the rail profile's slope at each y, per rail (rail, y): the ratio of the
+    vertical to the normal accumulated depth the engine gives (Eq. 19); 1 where nothing wore."""
+    if "rail_profile_change_vertical" not in ev:
+        return np.ones((2, ev.sizes["y"]))
+    n = np.asarray(ev["rail_profile_change"].transpose("passage", "rail", "x", "y"))
+    v = np.asarray(ev["rail_profile_change_vertical"].transpose("passage", "rail", "x", "y"))
+    out = np.ones((2, n.shape[-1]))
+    for r in range(2):
+        a, b = n[:, r], v[:, r]
+        ok = a > 1e-6 * max(float(a.max()), 1e-300)
+        for j in range(a.shape[-1]):
+            m = ok[..., j]
+            if m.any():
+                out[r, j] = float(np.median(b[..., j][m] / a[..., j][m]))
+    return out
+
+
+def _surfaces(ev: xr.Dataset, sc: dict, xs: np.ndarray) -> dict[str, np.ndarray]:
+    """Of one run (an evolution Dataset) on the x points `xs`: the vertical wear of each wheel in
+    each passage (passage, wheel, x, y), the surface each wheel ran on in each passage relative to
+    the unworn rail (initial irregularity + what wore before it), the same per rail (the rail's
+    wear in the passage, its surface before the passage)."""
+    ev = ev.sel(x=xs)
+    sec = _secant(ev)
+    y = np.asarray(ev["y"])
+    wd = np.asarray(ev["wear_depth"].transpose("passage", "wheel", "x", "y"))
+    wv = wd * np.stack([sec[RAIL_OF_WHEEL[w] - 1] for w in (1, 2, 3, 4)])[None, :, None, :]
+    np_ = wv.shape[0]
+    if "rail_initial_depth" in ev:
+        r0 = np.asarray(ev["rail_initial_depth"].transpose("rail", "x", "y"))
+    else:
+        r0 = np.stack([initial_depth(sc, rail, xs, y) for rail in (0, 1)])
+    rail_wear = np.stack([wv[:, 0] + wv[:, 2], wv[:, 1] + wv[:, 3]], axis=1)
+    before = np.concatenate([np.zeros_like(rail_wear[:1]), np.cumsum(rail_wear, 0)[:-1]])
+    rail_surface = r0[None] + before  # (passage, rail, x, y)
+    wheel_surface = np.stack(
+        [
+            rail_surface[:, 0],
+            rail_surface[:, 1],
+            rail_surface[:, 0] + wv[:, 0],  # the trailing wheels run on the leading wheels'
+            rail_surface[:, 1] + wv[:, 1],  # wear of the same passage
+        ],
+        axis=1,
+    )
+    assert wheel_surface.shape[0] == np_
+    return {
+        "wheel_wear": wv,
+        "wheel_surface": wheel_surface,
+        "rail_wear": rail_wear,
+        "rail_surface": rail_surface,
+    }
+
+
+def _across(field: np.ndarray, weights: np.ndarray) -> np.ndarray:
+    """The depth along the rail (..., x) of a field (..., x, y): its mean across the head
+    weighted by `weights` (..., y), the constant wear across the head."""
+    w = weights / np.maximum(weights.sum(-1, keepdims=True), 1e-300)
+    return np.einsum("...xy,...y->...x", field, w)
+
+
+# ---------------------------------------------------------------- the spectrum
+
+
+def band_table(bands: tuple[float, float], zone: float, dx: float, excited) -> dict:
+    """The bands (centres in [bands]) and which are resolvable: the worn zone (length `zone`, m)
+    holds MIN_WAVELENGTHS of the centre, the grid (`dx`, m) MIN_ELEMENTS elements per wavelength
+    of the lower edge, and the initial irregularity has content in the band (`excited(lo, hi)`)."""
+    b = third_octave_bands(*bands)
+    long_ok = zone >= MIN_WAVELENGTHS * b[:, 0]
+    short_ok = b[:, 1] >= MIN_ELEMENTS * dx
+    exc = np.array([bool(excited(lo, hi)) for _, lo, hi in b], dtype=bool)
+    why = []
+    for ok_l, ok_s, ok_e in zip(long_ok, short_ok, exc, strict=True):
+        why.append(
+            ""
+            if ok_l and ok_s and ok_e
+            else "; ".join(
+                w
+                for w, bad in (
+                    (f"zone shorter than {MIN_WAVELENGTHS:.3g} wavelengths", not ok_l),
+                    (f"fewer than {MIN_ELEMENTS} grid elements per wavelength", not ok_s),
+                    ("no initial roughness in the band", not ok_e),
+                )
+                if bad
+            )
+        )
+    return {
+        "centre": b[:, 0],
+        "lower": b[:, 1],
+        "upper": b[:, 2],
+        "resolvable": long_ok & short_ok & exc,
+        "why": np.array(why, dtype=object),
+    }
+
+
+def _prepare(v: np.ndarray) -> np.ndarray:
+    """Mean and linear trend off (the constant wear, the longest waves), Hann window."""
+    n = v.shape[-1]
+    t = np.linspace(-1.0, 1.0, n)
+    a = np.column_stack([np.ones(n), t])
+    flat = v.reshape(-1, n).T
+    coef = np.linalg.lstsq(a, flat, rcond=None)[0]
+    d = (flat - a @ coef).T.reshape(v.shape)
+    return d * np.hanning(n)
+
+
+def cross_spectra(
+    wear: np.ndarray, rough: np.ndarray, dx: float, lower: np.ndarray, upper: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Per band (last axis): sum over the band's wavenumbers of W R* (complex), |R|^2 and |W|^2,
+    W and R the transforms of the detrended, Hann-windowed depths along the rail (..., x) at
+    spacing `dx` (m), zero-padded 8 times (a fine grid in 1/lambda)."""
+    n = wear.shape[-1]
+    nfft = 1 << int(math.ceil(math.log2(8 * n)))
+    fw = np.fft.rfft(_prepare(wear), nfft)
+    fr = np.fft.rfft(_prepare(rough), nfft)
+    q = np.fft.rfftfreq(nfft, dx)  # 1/lambda, 1/m
+    cross = fw * np.conj(fr)
+    sel = [(q >= 1.0 / u) & (q <= 1.0 / lo) for lo, u in zip(lower, upper, strict=True)]
+    c = np.stack([cross[..., m].sum(-1) for m in sel], -1)
+    rr = np.stack([(np.abs(fr[..., m]) ** 2).sum(-1) for m in sel], -1)
+    ww = np.stack([(np.abs(fw[..., m]) ** 2).sum(-1) for m in sel], -1)
+    return c, rr, ww
+
+
+def spectrum_of(ds: xr.Dataset) -> xr.Dataset:
+    """From the depths along the rail of a growth Dataset, per band: growth, phase and shift per
+    seed, their mean and spread over the seeds and the pooled estimate, per wheel and per rail.
+    Replaces those variables in (a copy of) `ds`."""
+    ds = ds.copy()
+    dx = float(ds.attrs["dx"])
+    lower, upper = ds["band_lower"].values, ds["band_upper"].values
+    ok = ds["resolvable"].values
+    lam = ds["band"].values
+    for who, wear, rough in (
+        ("wheel", "wear_along_rail", "roughness_along_rail"),
+        ("rail", "rail_wear_along_rail", "rail_roughness_along_rail"),
+    ):
+        sfx = "" if who == "wheel" else "_rail"
+        w = ds[wear].transpose("seed", "passage", who, "x").values
+        r = ds[rough].transpose("seed", "passage", who, "x").values
+        c, rr, ww = cross_spectra(w, r, dx, lower, upper)  # (seed, passage, who, band)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            g = np.where(ok, c.real / rr, np.nan)
+            ph = np.where(ok, np.angle(c), np.nan)
+            pooled = np.where(ok, c.sum(0).real / rr.sum(0), np.nan)
+            ph_pooled = np.where(ok, np.angle(c.sum(0)), np.nan)
+            coherence = np.where(ok, np.abs(c) ** 2 / (rr * ww), np.nan)
+        dims = ("seed", "passage", who, "band")
+        ns = g.shape[0]
+        att = {"units": "1", "long_name": ""}
+        ds[f"growth{sfx}"] = (
+            dims,
+            g,
+            dict(
+                att,
+                long_name="growth rate: in-phase undulatory wear per passage / roughness, "
+                "Re(sum W R*) / sum |R|^2 over the band (> 0: the band grows)",
+            ),
+        )
+        ds[f"phase{sfx}"] = (
+            dims,
+            ph,
+            {
+                "units": "rad",
+                "long_name": "phase of the wear relative to the roughness, arg(sum W R*)",
+            },
+        )
+        ds[f"shift{sfx}"] = (
+            dims,
+            -ph / (2 * np.pi) * lam,
+            {
+                "units": "m",
+                "long_name": "shift of the wear pattern from the roughness along the rail "
+                "(+: forward, the direction of travel), -phase lambda / 2 pi",
+            },
+        )
+        ds[f"coherence{sfx}"] = (
+            dims,
+            coherence,
+            {"units": "1", "long_name": "|sum W R*|^2 / (sum |R|^2 sum |W|^2) over the band"},
+        )
+        ds[f"growth{sfx}_mean"] = (
+            dims[1:],
+            g.mean(0),
+            {"units": "1", "long_name": f"growth rate, mean over the {ns} seeds"},
+        )
+        ds[f"growth{sfx}_std"] = (
+            dims[1:],
+            g.std(0, ddof=1) if ns > 1 else np.full(g.shape[1:], np.nan),
+            {"units": "1", "long_name": "growth rate, standard deviation over the seeds"},
+        )
+        ds[f"growth{sfx}_pooled"] = (
+            dims[1:],
+            pooled,
+            {
+                "units": "1",
+                "long_name": "growth rate of the seeds pooled: "
+                "Re(sum over seeds of sum W R*) / sum over seeds of sum |R|^2",
+            },
+        )
+        ds[f"phase{sfx}_pooled"] = (
+            dims[1:],
+            ph_pooled,
+            {"units": "rad", "long_name": "phase of the pooled cross-spectrum"},
+        )
+        ds[f"roughness{sfx}_band_rms"] = (
+            dims,
+            _band_rms(rr, w),
+            {
+                "units": "m",
+                "long_name": "rms of the roughness along the rail in the band "
+                "(Hann-windowed estimate)",
+            },
+        )
+        ds[f"wear{sfx}_band_rms"] = (
+            dims,
+            _band_rms(ww, w),
+            {"units": "m", "long_name": "rms of the undulatory wear per passage in the band"},
+        )
+    return ds
+
+
+def _band_rms(power: np.ndarray, series: np.ndarray) -> np.ndarray:
+    """rms (m) in a band from the band sum of |X|^2 of a Hann-windowed, zero-padded transform
+    of n samples: Parseval over the one-sided spectrum, the padding's 8x finer grid and the
+    window's mean square (3/8) taken out."""
+    n = series.shape[-1]
+    nfft = 1 << int(math.ceil(math.log2(8 * n)))
+    return np.sqrt(2.0 * power / (nfft * n * 0.375))
+
+
+# ---------------------------------------------------------------- running
+
+
+def _excited(sc: dict) -> Callable[[float, float], bool]:
+    c, r = sc["corrugation"], sc["roughness"]
+
+    def f(lo: float, hi: float) -> bool:
+        if c["kind"] != "none" and c["depth"] > 0 and lo <= c["wavelength"] <= hi:
+            return True
+        if r["kind"] == "spectrum":
+            b = third_octave_bands(r["wavelength_min"], r["wavelength_max"])
+            return bool(np.any((b[:, 2] > lo) & (b[:, 1] < hi)))
+        return r["kind"] == "file"
+
+    return f
+
+
+def _check(sc: Scenario) -> None:
+    d = sc.to_dict()
+    if d["dent"]["kind"] != "none":
+        raise RailcorrError(
+            f'dent.kind = "{d["dent"]["kind"]}": the growth-rate spectrum needs an initial '
+            'roughness along the rail only; set dent.kind = "none"'
+        )
+    has_c = d["corrugation"]["kind"] != "none" and d["corrugation"]["depth"] > 0
+    if d["roughness"]["kind"] == "none" and not has_c:
+        raise RailcorrError(
+            'roughness.kind = "none" and no corrugation: the growth-rate spectrum needs an '
+            'initial roughness: roughness.kind = "spectrum" (broadband, seeded) or a '
+            'corrugation.kind = "cosine" of one wavelength'
+        )
+
+
+def growth(
+    scenario: str | Path | Scenario = "jin2006-growth",
+    seeds: Sequence[int] | None = None,
+    passages: int = 1,
+    *,
+    bands: tuple[float, float] = BANDS,
+    reference: bool = True,
+    start: float | None = None,
+    end: float | None = None,
+    table: tuple[float, int, float, int] | None = None,
+    receptance: bool = False,
+    progress: Callable[[str, int, float], object] | None = None,
+) -> xr.Dataset:
+    """The growth-rate spectrum (kind ``growth``): one run of `passages` passages with wear per
+    seed of the ``[roughness]`` spectrum (default: the scenario's seed and the next two; one run
+    if the roughness is not seeded, e.g. a single-wavelength corrugation), plus one on smooth rails
+    (`reference`) whose wear is taken off; per one-third-octave band of wavelength with centres in
+    `bands` (m), the growth rate, phase and shift per wheel and rail (``spectrum_of``).
+    ``receptance``: also compute the track's receptance for its peaks and the coupled
+    wheel/track resonances (``track_marks``). ``progress(run_label, passage, fraction)``."""
+    sc = load_scenario(scenario)
+    _check(sc)
+    if passages < 1:
+        raise RailcorrError(f"passages = {passages}: must be at least 1")
+    lo, hi = float(bands[0]), float(bands[1])
+    if not (0 < lo < hi) or third_octave_bands(lo, hi).size == 0:
+        raise RailcorrError(
+            f"bands = ({lo:g}, {hi:g}) m: need 0 < lowest < highest band centre, spanning at "
+            "least one one-third-octave centre 10^(n/10) m"
+        )
+    seeded = sc["roughness"]["kind"] == "spectrum"
+    if seeds is None:
+        s0 = int(sc["roughness"]["seed"])
+        seeds = [s0, s0 + 1, s0 + 2] if seeded else [s0]
+    seeds = [int(s) for s in seeds]
+    if not seeds or len(set(seeds)) != len(seeds) or min(seeds) < 0:
+        raise RailcorrError(f"seeds = {seeds}: must be distinct integers >= 0")
+    if not seeded and len(seeds) > 1:
+        raise RailcorrError(
+            f"seeds = {seeds}: the initial roughness is not seeded (roughness.kind = "
+            f'"{sc["roughness"]["kind"]}"): one run'
+        )
+    kw = {"start": start, "end": end, "table": table}
+
+    def run(label: str, s: Scenario) -> xr.Dataset:
+        cb = None if progress is None else (lambda p, f, _s: progress(label, p, f))
+        ev = evolve(s, passages, progress=cb, **kw)
+        if ev.attrs.get("interrupted"):
+            raise RailcorrError(f"the {label} run was stopped: no growth spectrum")
+        return ev
+
+    runs = []
+    for seed in seeds:
+        s = sc.replace(roughness={"seed": seed}) if seeded else sc
+        runs.append((seed, s, run(f"seed {seed}" if seeded else "run", s)))
+    ref = None
+    if reference:
+        smooth = sc.replace(roughness={"kind": "none"}, corrugation={"kind": "none"})
+        ref = run("smooth-rail reference", smooth)
+    return growth_dataset(sc, runs, ref, bands=(lo, hi), receptance=receptance)
+
+
+def growth_dataset(
+    sc: Scenario,
+    runs: Sequence[tuple[int, Scenario, xr.Dataset]],
+    ref: xr.Dataset | None,
+    *,
+    bands: tuple[float, float] = BANDS,
+    receptance: bool = False,
+) -> xr.Dataset:
+    """The growth Dataset from the runs (seed, its scenario, its evolution Dataset) and the
+    smooth-rail reference (or None): the depths along the rail (``wear_along_rail``,
+    ``roughness_along_rail`` (seed, passage, wheel, x) and per rail), the bands and their
+    spectrum (``spectrum_of``), the track's marks."""
+    from railcorr.results import stamp
+
+    first = runs[0][2]
+    xs_all = np.asarray(first["x"])
+    xs = np.asarray(worn(first)["x"])
+    for _, _, ev in runs[1:] + ([(0, sc, ref)] if ref is not None else []):
+        if not np.array_equal(np.asarray(ev["x"]), xs_all):
+            raise RailcorrError("the runs' wear grids differ: no common growth spectrum")
+    if xs.size < 16:
+        raise RailcorrError(
+            f"the fully worn part of the wear zone holds {xs.size} grid points along the rail: "
+            "too few for a spectrum (lengthen wear.zone_length)"
+        )
+    dx = float(np.median(np.diff(xs)))
+    zone = float(xs[-1] - xs[0] + dx)
+    refs = _surfaces(ref, json.loads(ref.attrs["scenario"]), xs) if ref is not None else None
+    wear_w, rough_w, wear_r, rough_r = [], [], [], []
+    for _, s, ev in runs:
+        srf = _surfaces(ev, s.to_dict(), xs)
+        if refs is not None:
+            for k in ("wheel_wear", "rail_wear"):
+                srf[k] = srf[k] - refs[k]
+            # the reference's own wear is smooth-rail wear: take it off the surfaces too
+            srf["wheel_surface"] = srf["wheel_surface"] - refs["wheel_surface"]
+            srf["rail_surface"] = srf["rail_surface"] - refs["rail_surface"]
+        wd = np.asarray(ev["wear_depth"].sel(x=xs).transpose("passage", "wheel", "x", "y"))
+        cw = wd.mean(axis=(0, 2))  # constant wear across the head per wheel (wheel, y)
+        cr = np.stack([cw[0] + cw[2], cw[1] + cw[3]])
+        wear_w.append(_across(srf["wheel_wear"], cw[None]))
+        rough_w.append(_across(srf["wheel_surface"], cw[None]))
+        wear_r.append(_across(srf["rail_wear"], cr[None]))
+        rough_r.append(_across(srf["rail_surface"], cr[None]))
+    bt = band_table(bands, zone, dx, _excited(sc.to_dict()))
+    d = sc.to_dict()
+    v = float(d["operation"]["speed"])
+    seeds = [int(s) for s, _, _ in runs]
+    passages = np.asarray(first["passage"])
+    ds = xr.Dataset(
+        {
+            "wear_along_rail": (
+                ("seed", "passage", "wheel", "x"),
+                np.stack(wear_w),
+                {
+                    "units": "m",
+                    "long_name": "vertical wear depth of each wheel in each passage "
+                    "along the rail (mean across the head weighted by its constant wear)"
+                    + (", the smooth-rail reference's taken off" if ref is not None else ""),
+                },
+            ),
+            "roughness_along_rail": (
+                ("seed", "passage", "wheel", "x"),
+                np.stack(rough_w),
+                {
+                    "units": "m",
+                    "long_name": "vertical depth of the surface each wheel ran on "
+                    "(initial irregularity + wear before it), the same mean across the head",
+                },
+            ),
+            "rail_wear_along_rail": (
+                ("seed", "passage", "rail", "x"),
+                np.stack(wear_r),
+                {
+                    "units": "m",
+                    "long_name": "vertical wear depth of each rail in each passage "
+                    "(its two wheels), along the rail",
+                },
+            ),
+            "rail_roughness_along_rail": (
+                ("seed", "passage", "rail", "x"),
+                np.stack(rough_r),
+                {
+                    "units": "m",
+                    "long_name": "vertical depth of each rail's surface before each "
+                    "passage, along the rail",
+                },
+            ),
+            "resolvable": (
+                "band",
+                bt["resolvable"].astype(np.int8),
+                {"long_name": "1: the band is resolvable (see attrs resolution)"},
+            ),
+            "unresolved_because": (
+                "band",
+                bt["why"].astype(str),
+                {"long_name": "why a band is not resolvable ('' if it is)"},
+            ),
+        },
+        coords={
+            "seed": ("seed", seeds, {"long_name": "roughness.seed of the run"}),
+            "passage": ("passage", passages, {"long_name": "passage number, 1-based"}),
+            "wheel": ("wheel", [1, 2, 3, 4]),
+            "rail": (
+                "rail",
+                [1, 2],
+                {"long_name": "rail 1, high (left): wheels 1, 3; rail 2, low (right): wheels 2, 4"},
+            ),
+            "x": (
+                "x",
+                xs,
+                {
+                    "units": "m",
+                    "long_name": "along the rail, distance from the track "
+                    "start (the fully worn part of the wear zone)",
+                },
+            ),
+            "band": (
+                "band",
+                bt["centre"],
+                {"units": "m", "long_name": "one-third-octave band centre wavelength"},
+            ),
+            "band_lower": ("band", bt["lower"], {"units": "m"}),
+            "band_upper": ("band", bt["upper"], {"units": "m"}),
+            "passing_frequency": (
+                "band",
+                v / bt["centre"],
+                {"units": "Hz", "long_name": "passing frequency v / lambda of the band centre"},
+            ),
+        },
+    )
+    ds["resolvable"] = ds["resolvable"].astype(bool).astype(np.int8)
+    stamp(ds, sc, "growth")
+    ds.attrs.update(
+        {
+            "dx": dx,
+            "zone_worn_length": zone,
+            "speed": v,
+            "bands_from": bands[0],
+            "bands_to": bands[1],
+            "reference": int(ref is not None),
+            "seeds": ", ".join(str(s) for s in seeds),
+            "resolution": (
+                f"a band is resolvable if the fully worn zone ({zone:.4g} m) holds at least "
+                f"{MIN_WAVELENGTHS:.3g} wavelengths of its centre, the grid ({dx * 1e3:.3g} mm) "
+                f"at least {MIN_ELEMENTS} elements per wavelength of its lower edge, and the "
+                "initial irregularity has content in it"
+            ),
+            "definition": (
+                "growth = Re(sum W R*) / sum |R|^2 over the band's wavenumbers; W, R: transforms "
+                "of the wear per passage and of the surface it ran on, depths along the rail "
+                "(mean across the head weighted by the constant wear), vertical, material "
+                "missing > 0, mean and trend off, Hann window; > 0: the band grows"
+            ),
+            "run_seconds": float(
+                sum(float(e.attrs.get("run_seconds", 0.0)) for _, _, e in runs)
+                + (float(ref.attrs.get("run_seconds", 0.0)) if ref is not None else 0.0)
+            ),
+        }
+    )
+    if "static_wheel_loads" in first.attrs:
+        ds.attrs["static_wheel_loads"] = first.attrs["static_wheel_loads"]
+    ds.attrs.update(track_marks(sc, first, receptance=receptance))
+    return spectrum_of(ds)
+
+
+# ---------------------------------------------------------------- the track's frequencies
+
+
+def track_marks(sc: Scenario, ev: xr.Dataset | None = None, receptance: bool = False) -> dict:
+    """Frequencies (Hz) to mark on the spectrum: the sleeper-passing frequency v / l_s, the
+    pinned-pinned frequencies (closed form; from the receptance when computed), and with
+    `receptance` the peaks of the vertical mid-span receptance and the coupled vertical
+    wheel/track resonances (peaks of the contact force per unit roughness, docs/model.md)."""
+    from railcorr.receptance import main_resonances, pinned_pinned_closed_form
+    from railcorr.receptance import receptance as track_receptance
+
+    d = sc.to_dict()
+    v = float(d["operation"]["speed"])
+    out: dict = {"sleeper_passing_hz": v / float(d["sleeper"]["spacing"])}
+    for k, f in pinned_pinned_closed_form(sc).items():
+        out[f"pinned_pinned_closed_form_{k}_hz"] = f
+    if not receptance:
+        return out
+    fmax = min(float(d["receptance"]["frequency_max"]), v / 0.004)
+    step = float(d["receptance"]["frequency_step"])
+    f = np.arange(max(step, float(d["receptance"]["frequency_min"])), fmax + 0.5 * step, step)
+    r = track_receptance(sc, frequencies=f)
+    for k in ("vertical", "lateral", "torsion"):
+        out[f"pinned_pinned_{k}_hz"] = float(r.attrs[f"pinned_pinned_{k}_hz"])
+    peaks = main_resonances(r)
+    out["receptance_peaks_vertical_hz"] = np.asarray(peaks["vertical"], dtype=float)
+    out["receptance_peaks_lateral_hz"] = np.asarray(peaks["lateral"], dtype=float)
+    loads = np.asarray(ev.attrs.get("static_wheel_loads", [])) if ev is not None else []
+    n0 = (
+        float(np.mean(loads))
+        if np.size(loads)
+        else 0.25
+        * 9.81
+        * (
+            d["vehicle"]["car_mass"]
+            + d["vehicle"]["bogie_mass"]
+            + 2 * d["vehicle"]["wheelset_mass"]
+        )
+    )
+    out["coupled_resonances_hz"] = coupled_resonances(r, sc, n0)
+    return out
+
+
+def coupled_resonances(rec_ds: xr.Dataset, sc: Scenario, load: float) -> np.ndarray:
+    """The coupled vertical wheel/track resonances (Hz): the peaks of the contact force per unit
+    roughness |F / r| = 1 / |a_W + a_C + a_R| (Thompson, Railway Noise and Vibration, 2009,
+    Sec. 5.2; Remington 1976), with the wheel a rigid mass of half the wheelset (a_W =
+    -1 / (m w^2); the primary suspension is far softer above a few Hz), the linearised Hertz
+    spring of Eq. 19 at the static wheel load N0 (a_C = 1 / k_H, k_H = 3/2 C_H^(2/3) N0^(1/3))
+    and the rail's vertical point receptance a_R at mid span and above a sleeper (both listed)."""
+    from scipy.signal import find_peaks
+
+    d = sc.to_dict()
+    f = rec_ds["frequency"].values
+    w = 2 * np.pi * f
+    m = 0.5 * float(d["vehicle"]["wheelset_mass"])
+    kh = 1.5 * float(d["contact"]["hertz_constant"]) ** (2 / 3) * float(load) ** (1 / 3)
+    found = []
+    for pos in ("mid_span", "above_sleeper"):
+        mag = rec_ds["receptance_magnitude"].sel(direction="vertical", position=pos).values
+        ph = rec_ds["receptance_phase"].sel(direction="vertical", position=pos).values
+        with np.errstate(divide="ignore"):
+            a = mag * np.exp(1j * ph) + 1.0 / kh - 1.0 / (m * w**2)
+        t = 1.0 / np.abs(a)
+        t[~np.isfinite(t)] = 0.0
+        pk, pr = find_peaks(np.log(np.maximum(t, 1e-300)), prominence=0.3)
+        found.extend(float(f[p]) for p in pk)
+    return np.array(sorted(set(np.round(found, 1))))
+
+
+__all__ = [
+    "BANDS",
+    "band_table",
+    "coupled_resonances",
+    "cross_spectra",
+    "growth",
+    "growth_dataset",
+    "initial_depth",
+    "roughness_components",
+    "spectrum_of",
+    "third_octave_bands",
+    "track_marks",
+]
