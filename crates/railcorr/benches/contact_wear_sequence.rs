@@ -59,7 +59,7 @@ struct Run {
     work: Vec<f64>,
 }
 
-fn run(n: usize, tol: f64, solver: SolverPath, steps: usize) -> Run {
+fn run(n: usize, tol: f64, solver: SolverPath, extrapolate: bool, steps: usize) -> Run {
     let d = 16.8e-3 / n as f64;
     let grid = Grid::centred(n, n, d, d);
     let m = Material::identical(G, NU);
@@ -69,6 +69,7 @@ fn run(n: usize, tol: f64, solver: SolverPath, steps: usize) -> Run {
         tol_tangential: tol,
         displacements: false,
         solver,
+        extrapolate,
         ..Settings::default()
     };
     let mut s = ContactSolver::new(grid, m, settings).unwrap();
@@ -151,15 +152,25 @@ fn main() {
         "| grid | tol | path | ms/step | normal it./step | tangential it./step | converged | \
          step / baseline | max |dF|/(fN) vs first path | max rel. d(work) |"
     );
-    let paths = [SolverPath::LineGaussSeidel, SolverPath::ConjugateGradient];
+    // the old path first (the reference), then the new one without and with the extrapolated
+    // warm start
+    let paths = [
+        (
+            "old (line Gauss-Seidel)",
+            SolverPath::LineGaussSeidel,
+            false,
+        ),
+        ("new, warm start p'", SolverPath::ConjugateGradient, false),
+        ("new (default)", SolverPath::ConjugateGradient, true),
+    ];
     for &n in &grids {
         for &tol in &tols {
             let mut reference: Option<Run> = None;
-            for path in paths {
-                let r = run(n, tol, path, steps);
+            for (label, path, extrapolate) in paths {
+                let r = run(n, tol, path, extrapolate, steps);
                 if let Some(r0) = &reference {
                     println!(
-                        "speed-up {n}x{n} tol {tol:.0e}: old / new = {:.2}",
+                        "speed-up {n}x{n} tol {tol:.0e}: old / {label} = {:.2}",
                         r0.ms_per_step / r.ms_per_step
                     );
                 }
@@ -178,7 +189,7 @@ fn main() {
                     None => (0.0, 0.0),
                 };
                 println!(
-                    "| {n}x{n} | {tol:.0e} | {path:?} | {:.3} | {:.1} | {:.1} | {} | {:.1} | \
+                    "| {n}x{n} | {tol:.0e} | {label} | {:.3} | {:.1} | {:.1} | {} | {:.1} | \
                      {:.1e} | {:.1e} |",
                     r.ms_per_step,
                     r.normal_it,

@@ -297,6 +297,12 @@ pub struct Settings {
     pub spin_offset: f64,
     /// The algorithms (default: [`SolverPath::ConjugateGradient`]).
     pub solver: SolverPath,
+    /// CG path, transient steps: start from the linear extrapolation in time `2 p' - p''` of
+    /// the previous two steps' pressures and tractions (when `previous` is the last solution
+    /// this solver produced, and the one before it is known) instead of `p'` (issue 9: the
+    /// wear loop's gap changes smoothly from step to step, and the extrapolation leaves a
+    /// second-order error). Only the start of the iterations changes, not the solution.
+    pub extrapolate: bool,
 }
 
 impl Default for Settings {
@@ -316,6 +322,7 @@ impl Default for Settings {
             // kinetic_friction_transient_converges_to_steady differs from steady by one element
             spin_offset: 0.5,
             solver: SolverPath::ConjugateGradient,
+            extrapolate: true,
         }
     }
 }
@@ -599,6 +606,34 @@ impl CouplingOps {
     }
 }
 
+/// The last two transient solutions this solver produced (pressure, tractions), for the
+/// extrapolated warm start (`Settings::extrapolate`).
+struct History {
+    last: [Vec<f64>; 3],
+    before: [Vec<f64>; 3],
+    have_last: bool,
+    have_before: bool,
+}
+
+impl History {
+    fn new(n: usize) -> Self {
+        let z = || [vec![0.0; n], vec![0.0; n], vec![0.0; n]];
+        History {
+            last: z(),
+            before: z(),
+            have_last: false,
+            have_before: false,
+        }
+    }
+    /// `prev` is the last solution produced (bitwise).
+    fn continues(&self, prev: &ContactSolution) -> bool {
+        self.have_last
+            && prev.pressure == self.last[0]
+            && prev.traction_x == self.last[1]
+            && prev.traction_y == self.last[2]
+    }
+}
+
 /// Cost of one whole-grid FFT product of the CG path in multiply-adds of the restricted
 /// direct product (a measured ratio, docs/performance.md "issue 9"): the products pick the
 /// cheaper of the two.
@@ -641,6 +676,7 @@ pub struct ContactSolver {
     /// CG path: the tangential products A(0) by FFT and the CG work arrays.
     pair0: Option<TangentialOperator>,
     cg: CgWorkspace,
+    history: History,
     xc: Vec<f64>,
     yc: Vec<f64>,
 }
@@ -708,6 +744,7 @@ impl ContactSolver {
             op33: InfluenceOperator::new(k33, if cg_path { 0 } else { settings.fft_threshold }),
             pair0,
             cg: CgWorkspace::new(n),
+            history: History::new(n),
             t0: TangentialOps::new(k0, settings.fft_threshold),
             steady_k,
             lw: tangential::LineWorkspace::new(grid.nx),
@@ -774,6 +811,24 @@ impl ContactSolver {
             out.traction_x.copy_from_slice(&prev.traction_x);
             out.traction_y.copy_from_slice(&prev.traction_y);
             out.state.copy_from_slice(&prev.state);
+        }
+        // CG path, transient: the chain of this solver's own solutions continues
+        let chained = self.pair0.is_some()
+            && matches!(problem.motion, Motion::Transient { .. })
+            && previous.is_some_and(|prev| self.history.continues(prev));
+        if chained && self.settings.extrapolate && self.history.have_before {
+            // linear extrapolation in time of pressure and tractions (clamped p >= 0)
+            let hs = &self.history;
+            for k in 0..n {
+                let pk = 2.0 * hs.last[0][k] - hs.before[0][k];
+                out.pressure[k] = if hs.last[0][k] > 0.0 {
+                    pk.max(0.0)
+                } else {
+                    0.0
+                };
+                out.traction_x[k] = 2.0 * hs.last[1][k] - hs.before[1][k];
+                out.traction_y[k] = 2.0 * hs.last[2][k] - hs.before[2][k];
+            }
         }
         for k in 0..n {
             if !out.traction_x[k].is_finite() || !out.traction_y[k].is_finite() {
@@ -1231,6 +1286,22 @@ impl ContactSolver {
         }
         out.motion = Some(problem.motion);
         self.totals(out);
+        if self.pair0.is_some() {
+            let hs = &mut self.history;
+            if matches!(problem.motion, Motion::Transient { .. }) {
+                if chained {
+                    std::mem::swap(&mut hs.last, &mut hs.before);
+                }
+                hs.have_before = chained;
+                hs.last[0].copy_from_slice(&out.pressure);
+                hs.last[1].copy_from_slice(&out.traction_x);
+                hs.last[2].copy_from_slice(&out.traction_y);
+                hs.have_last = true;
+            } else {
+                hs.have_last = false;
+                hs.have_before = false;
+            }
+        }
         Ok(())
     }
 

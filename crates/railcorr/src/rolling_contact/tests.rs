@@ -660,3 +660,66 @@ fn spin_coefficient_against_kalkers_table() {
         assert!(err(1.0 / 6.0, 41) < err(0.5, 41));
     }
 }
+
+#[test]
+fn wear_loop_sequence_is_the_same_on_both_paths_and_warm_starts() {
+    // The wear loop's kind of transient sequence (issue 9): a Hertzian gap plus a corrugation
+    // that moves back by the rolling step at every step, spin, partial slip. The new path
+    // (preconditioned CG), with and without the extrapolated warm start, must give the old
+    // path's solution (line Gauss-Seidel) at every step to the tolerance: forces to 1e-7 f N
+    // at tol 1e-9 (both paths stop at 1e-9, their errors add)
+    let (a, b, load, n) = (6e-3, 5e-3, 56e3, 21);
+    let d = 16.8e-3 / n as f64;
+    let grid = Grid::centred(n, n, d, d);
+    let m = Material::identical(G, NU);
+    let hertz = grid.hertz_gap(a, b, &m, load).unwrap();
+    let run = |solver: SolverPath, extrapolate: bool| {
+        let settings = Settings {
+            tol_normal: 1e-9,
+            tol_tangential: 1e-9,
+            solver,
+            extrapolate,
+            ..Settings::default()
+        };
+        let mut s = ContactSolver::new(grid, m, settings).unwrap();
+        let (mut prev, mut out) = (
+            ContactSolution::for_grid(&grid),
+            ContactSolution::for_grid(&grid),
+        );
+        let mut h = vec![0.0; grid.len()];
+        let mut forces = Vec::new();
+        for k in 0..12 {
+            for j in 0..n {
+                for i in 0..n {
+                    let x = grid.x(i) + k as f64 * d;
+                    h[j * n + i] = hertz[j * n + i]
+                        + 0.5e-5 * (1.0 - (2.0 * std::f64::consts::PI * x / 30e-3).cos());
+                }
+            }
+            let motion = Motion::Transient {
+                creepage: [3e-4, 6e-4, 0.3],
+                rolling_step: d,
+            };
+            let pb = problem(&h, load, motion);
+            s.solve(&pb, (k > 0).then_some(&prev), &mut out).unwrap();
+            assert!(out.converged);
+            forces.push(out.force);
+            std::mem::swap(&mut prev, &mut out);
+        }
+        forces
+    };
+    let old = run(SolverPath::LineGaussSeidel, false);
+    for extrapolate in [false, true] {
+        let new = run(SolverPath::ConjugateGradient, extrapolate);
+        for (k, (fo, fnew)) in old.iter().zip(&new).enumerate() {
+            for c in 0..3 {
+                assert!(
+                    (fo[c] - fnew[c]).abs() < 1e-7 * 0.3 * load,
+                    "step {k} component {c}: {} vs {} (extrapolate {extrapolate})",
+                    fo[c],
+                    fnew[c]
+                );
+            }
+        }
+    }
+}
