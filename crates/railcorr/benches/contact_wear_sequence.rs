@@ -14,7 +14,8 @@
 //!
 //! Run: `cargo bench -p railcorr --bench contact_wear_sequence`; environment:
 //! `RAILCORR_STEPS` (timed steps, default 100), `RAILCORR_GRIDS` (e.g. "21,41"),
-//! `RAILCORR_TOLS` (e.g. "1e-6").
+//! `RAILCORR_TOLS` (e.g. "1e-6"), `RAILCORR_ROUNDS` (interleaved rounds per configuration,
+//! the fastest reported; default 3).
 
 use criterion::black_box;
 use railcorr::rolling_contact::*;
@@ -163,31 +164,37 @@ fn main() {
         ("new, warm start p'", SolverPath::ConjugateGradient, false),
         ("new (default)", SolverPath::ConjugateGradient, true),
     ];
+    // rounds: each configuration is run `rounds` times, the rounds interleaved, and its
+    // fastest round is reported (the machine is shared: the minimum is the least disturbed
+    // estimate of each configuration's own cost, and interleaving exposes all of them to the
+    // same load)
+    let rounds: usize = std::env::var("RAILCORR_ROUNDS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(3);
+    let mut newest: Vec<(usize, f64, f64)> = Vec::new();
     for &n in &grids {
         for &tol in &tols {
-            let mut reference: Option<Run> = None;
-            for (label, path, extrapolate) in paths {
-                let r = run(n, tol, path, extrapolate, steps);
-                if let Some(r0) = &reference {
-                    println!(
-                        "speed-up {n}x{n} tol {tol:.0e}: old / {label} = {:.2}",
-                        r0.ms_per_step / r.ms_per_step
-                    );
-                }
-                let (df, dw) = match &reference {
-                    Some(r0) => {
-                        let mut df: f64 = 0.0;
-                        let mut dw: f64 = 0.0;
-                        for (a, b) in r.forces.iter().zip(&r0.forces) {
-                            df = df.max((a[0] - b[0]).abs()).max((a[1] - b[1]).abs());
-                        }
-                        for (a, b) in r.work.iter().zip(&r0.work) {
-                            dw = dw.max((a - b).abs() / b.abs().max(1e-300));
-                        }
-                        (df / (0.3 * LOAD), dw)
+            let mut best: Vec<Option<Run>> = paths.iter().map(|_| None).collect();
+            for _ in 0..rounds {
+                for (slot, (_, path, extrapolate)) in best.iter_mut().zip(paths) {
+                    let r = run(n, tol, path, extrapolate, steps);
+                    if slot.as_ref().is_none_or(|b| r.ms_per_step < b.ms_per_step) {
+                        *slot = Some(r);
                     }
-                    None => (0.0, 0.0),
-                };
+                }
+            }
+            let best: Vec<Run> = best.into_iter().map(|r| r.expect("one round")).collect();
+            let r0 = &best[0];
+            for ((label, _, _), r) in paths.iter().zip(&best) {
+                let mut df: f64 = 0.0;
+                let mut dw: f64 = 0.0;
+                for (a, b) in r.forces.iter().zip(&r0.forces) {
+                    df = df.max((a[0] - b[0]).abs()).max((a[1] - b[1]).abs());
+                }
+                for (a, b) in r.work.iter().zip(&r0.work) {
+                    dw = dw.max((a - b).abs() / b.abs().max(1e-300));
+                }
                 println!(
                     "| {n}x{n} | {tol:.0e} | {label} | {:.3} | {:.1} | {:.1} | {} | {:.1} | \
                      {:.1e} | {:.1e} |",
@@ -196,12 +203,27 @@ fn main() {
                     r.tangential_it,
                     r.converged,
                     r.ms_per_step * 1e-3 / base,
-                    df,
+                    df / (0.3 * LOAD),
                     dw
                 );
-                if reference.is_none() {
-                    reference = Some(r);
-                }
+            }
+            for ((label, _, _), r) in paths.iter().zip(&best).skip(1) {
+                println!(
+                    "speed-up {n}x{n} tol {tol:.0e}: old / {label} = {:.2}",
+                    r0.ms_per_step / r.ms_per_step
+                );
+            }
+            newest.push((n, tol, best.last().expect("paths").ms_per_step));
+        }
+    }
+    // growth of the default path's step with the grid (issue 9: 81 x 81 <= 30 x 21 x 21)
+    for &(n, tol, ms) in &newest {
+        if let Some(&(n0, _, ms0)) = newest.iter().find(|(m, t, _)| *m == grids[0] && *t == tol) {
+            if n != n0 {
+                println!(
+                    "growth new (default) tol {tol:.0e}: {n}x{n} / {n0}x{n0} = {:.1}",
+                    ms / ms0
+                );
             }
         }
     }

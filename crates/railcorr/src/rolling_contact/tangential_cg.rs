@@ -164,9 +164,11 @@ fn apply_m(
     }
 }
 
-/// The preconditioner: `M` (the approximate inverse of A) on the stick elements' residual,
-/// Jacobi along the tangent on the slip elements (their diagonal carries the curvature mu):
-/// block-diagonal with SPD blocks, so SPD on the tangent space.
+/// The preconditioner `z = S P M P S r`: `M` the approximate inverse of A (Vollebregt's
+/// FFT-based one of the 2 x 2 symbol), P the projection of the slip elements onto their
+/// circle's tangent, S = 1 on stick elements and `sqrt(a_t / (a_t + mu))` on slip elements
+/// (`a_t` the tangential diagonal of A: the scaling accounts for the curvature term mu that M
+/// does not see). Symmetric, and positive definite on the tangent space.
 #[allow(clippy::too_many_arguments)]
 fn precondition(
     op: &mut TangentialOperator,
@@ -182,27 +184,36 @@ fn precondition(
     wy: &mut [f64],
 ) {
     let d = op.d;
-    let mut any_stick = false;
+    let scale = |e: usize| {
+        let at = d[0] * tx[e] * tx[e] + d[1] * ty[e] * ty[e];
+        (at / (at + mu[e])).sqrt()
+    };
     for e in 0..state.len() {
-        if state[e] == STICK {
-            wx[e] = rx[e];
-            wy[e] = ry[e];
-            any_stick = true;
-        } else {
-            wx[e] = 0.0;
-            wy[e] = 0.0;
+        match state[e] {
+            STICK => {
+                wx[e] = rx[e];
+                wy[e] = ry[e];
+            }
+            SLIP => {
+                // r is along the tangent already
+                let s = scale(e);
+                wx[e] = s * rx[e];
+                wy[e] = s * ry[e];
+            }
+            _ => {
+                wx[e] = 0.0;
+                wy[e] = 0.0;
+            }
         }
     }
-    if any_stick {
-        op.product(true, wx, wy, zx, zy);
-    }
+    op.product(true, wx, wy, zx, zy);
     for e in 0..state.len() {
         match state[e] {
             STICK => {}
             SLIP => {
-                let diag = d[0] * tx[e] * tx[e] + d[1] * ty[e] * ty[e] + mu[e];
-                zx[e] = rx[e] / diag;
-                zy[e] = ry[e] / diag;
+                let w = scale(e) * (zx[e] * tx[e] + zy[e] * ty[e]);
+                zx[e] = w * tx[e];
+                zy[e] = w * ty[e];
             }
             _ => {
                 zx[e] = 0.0;
