@@ -15,7 +15,7 @@
 //! Run: `cargo bench -p railcorr --bench contact_wear_sequence`; environment:
 //! `RAILCORR_STEPS` (timed steps, default 100), `RAILCORR_GRIDS` (e.g. "21,41"),
 //! `RAILCORR_TOLS` (e.g. "1e-6"), `RAILCORR_ROUNDS` (interleaved rounds per configuration,
-//! the fastest reported; default 3).
+//! the fastest reported; default 3), `RAILCORR_NEW_ONLY` (skip the old path).
 
 use criterion::black_box;
 use railcorr::rolling_contact::*;
@@ -164,6 +164,13 @@ fn main() {
         ("new, warm start p'", SolverPath::ConjugateGradient, false),
         ("new (default)", SolverPath::ConjugateGradient, true),
     ];
+    // RAILCORR_NEW_ONLY: skip the old path (quick growth measurements; the ratio columns are
+    // then against the first new configuration)
+    let paths: Vec<_> = if std::env::var("RAILCORR_NEW_ONLY").is_ok() {
+        paths[1..].to_vec()
+    } else {
+        paths.to_vec()
+    };
     // rounds: each configuration is run `rounds` times, the rounds interleaved, and its
     // fastest round is reported (the machine is shared: the minimum is the least disturbed
     // estimate of each configuration's own cost, and interleaving exposes all of them to the
@@ -177,7 +184,7 @@ fn main() {
         for &tol in &tols {
             let mut best: Vec<Option<Run>> = paths.iter().map(|_| None).collect();
             for _ in 0..rounds {
-                for (slot, (_, path, extrapolate)) in best.iter_mut().zip(paths) {
+                for (slot, &(_, path, extrapolate)) in best.iter_mut().zip(&paths) {
                     let r = run(n, tol, path, extrapolate, steps);
                     if slot.as_ref().is_none_or(|b| r.ms_per_step < b.ms_per_step) {
                         *slot = Some(r);

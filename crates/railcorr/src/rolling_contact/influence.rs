@@ -252,26 +252,65 @@ impl Convolver {
             .process_with_scratch(&mut self.buf_t, &mut self.scratch);
     }
 
-    /// `out = A v` (both (ny, nx) row-major), by FFT.
-    pub fn apply(&mut self, v: &[f64], out: &mut [f64]) {
-        let (nx, ny, px, py) = (self.nx, self.ny, self.px, self.py);
-        for b in self.buf.iter_mut() {
-            *b = Complex64::new(0.0, 0.0);
+    /// As [`Convolver::forward`] for data in the first ny rows of `buf` only (the padding rows
+    /// are zero and not read): the row transforms of the zero rows are skipped.
+    fn forward_data(&mut self) {
+        let (ny, px, py) = (self.ny, self.px, self.py);
+        self.fft_x
+            .process_with_scratch(&mut self.buf[..ny * px], &mut self.scratch);
+        transpose_part(&self.buf, &mut self.buf_t, px, ny, py);
+        for i in 0..px {
+            self.buf_t[i * py + ny..(i + 1) * py]
+                .iter_mut()
+                .for_each(|b| *b = Complex64::new(0.0, 0.0));
         }
-        for j in 0..ny {
-            for i in 0..nx {
-                self.buf[j * px + i] = Complex64::new(v[j * nx + i], 0.0);
+        self.fft_y
+            .process_with_scratch(&mut self.buf_t, &mut self.scratch);
+    }
+
+    /// Inverse 2-D FFT of `buf_t` into the first ny rows of `buf` (the only ones read).
+    fn inverse_data(&mut self) {
+        let (ny, px, py) = (self.ny, self.px, self.py);
+        self.ifft_y
+            .process_with_scratch(&mut self.buf_t, &mut self.scratch);
+        // rows j < ny of buf: buf[j px + i] = buf_t[i py + j]
+        const B: usize = 16;
+        for ib in (0..px).step_by(B) {
+            for jb in (0..ny).step_by(B) {
+                for i in ib..(ib + B).min(px) {
+                    for j in jb..(jb + B).min(ny) {
+                        self.buf[j * px + i] = self.buf_t[i * py + j];
+                    }
+                }
             }
         }
-        self.forward();
+        self.ifft_x
+            .process_with_scratch(&mut self.buf[..ny * px], &mut self.scratch);
+    }
+
+    /// Puts `re + i im` (each (ny, nx) row-major) into the data rows of `buf`, zero-padded.
+    fn load(&mut self, re: &[f64], im: Option<&[f64]>) {
+        let (nx, ny, px) = (self.nx, self.ny, self.px);
+        for j in 0..ny {
+            let row = &mut self.buf[j * px..(j + 1) * px];
+            for i in 0..nx {
+                row[i] = Complex64::new(re[j * nx + i], im.map_or(0.0, |v| v[j * nx + i]));
+            }
+            row[nx..]
+                .iter_mut()
+                .for_each(|b| *b = Complex64::new(0.0, 0.0));
+        }
+    }
+
+    /// `out = A v` (both (ny, nx) row-major), by FFT.
+    pub fn apply(&mut self, v: &[f64], out: &mut [f64]) {
+        let (nx, ny, px) = (self.nx, self.ny, self.px);
+        self.load(v, None);
+        self.forward_data();
         for (b, s) in self.buf_t.iter_mut().zip(&self.spectrum) {
             *b *= s;
         }
-        self.ifft_y
-            .process_with_scratch(&mut self.buf_t, &mut self.scratch);
-        transpose(&self.buf_t, &mut self.buf, py, px);
-        self.ifft_x
-            .process_with_scratch(&mut self.buf, &mut self.scratch);
+        self.inverse_data();
         for j in 0..ny {
             for i in 0..nx {
                 out[j * nx + i] = self.buf[j * px + i].re;
@@ -291,7 +330,6 @@ pub struct PairConvolver {
     s11: Vec<Complex64>,
     s12: Vec<Complex64>,
     s22: Vec<Complex64>,
-    z: Vec<Complex64>,
     /// Index of -k for each k in the transposed layout (px rows of py).
     neg: Vec<usize>,
 }
@@ -312,7 +350,6 @@ impl PairConvolver {
             s11: c11.spectrum.clone(),
             s12,
             s22,
-            z: vec![Complex64::new(0.0, 0.0); px * py],
             neg,
             c: c11,
         }
@@ -321,31 +358,33 @@ impl PairConvolver {
     /// `(ux, uy) = A (px, py)` (all (ny, nx) row-major).
     pub fn apply(&mut self, vx: &[f64], vy: &[f64], ux: &mut [f64], uy: &mut [f64]) {
         let c = &mut self.c;
-        let (nx, ny, px, py) = (c.nx, c.ny, c.px, c.py);
-        for b in c.buf.iter_mut() {
-            *b = Complex64::new(0.0, 0.0);
-        }
-        for j in 0..ny {
-            for i in 0..nx {
-                c.buf[j * px + i] = Complex64::new(vx[j * nx + i], vy[j * nx + i]);
-            }
-        }
-        c.forward();
-        self.z.copy_from_slice(&c.buf_t);
+        let (nx, ny, px) = (c.nx, c.ny, c.px);
+        c.load(vx, Some(vy));
+        c.forward_data();
+        // per pair (k, -k): Px(k) = (Z(k) + conj Z(-k))/2, Py(k) = (Z(k) - conj Z(-k))/(2i),
+        // and at -k their conjugates (px, py real); both outputs from the two inputs, in place
         let half = Complex64::new(0.5, 0.0);
         let mhalf_i = Complex64::new(0.0, -0.5);
         let iu = Complex64::new(0.0, 1.0);
-        for (k, b) in c.buf_t.iter_mut().enumerate() {
-            let (zk, zn) = (self.z[k], self.z[self.neg[k]].conj());
-            let fx = (zk + zn) * half;
-            let fy = (zk - zn) * mhalf_i;
+        for k in 0..c.buf_t.len() {
+            let nk = self.neg[k];
+            if nk < k {
+                continue;
+            }
+            let (zk, zn) = (c.buf_t[k], c.buf_t[nk]);
+            let fx = (zk + zn.conj()) * half;
+            let fy = (zk - zn.conj()) * mhalf_i;
             let u = self.s11[k] * fx + self.s12[k] * fy;
             let v = self.s12[k] * fx + self.s22[k] * fy;
-            *b = u + iu * v;
+            c.buf_t[k] = u + iu * v;
+            if nk != k {
+                let (gx, gy) = (fx.conj(), fy.conj());
+                let u = self.s11[nk] * gx + self.s12[nk] * gy;
+                let v = self.s12[nk] * gx + self.s22[nk] * gy;
+                c.buf_t[nk] = u + iu * v;
+            }
         }
-        c.ifft_y.process_with_scratch(&mut c.buf_t, &mut c.scratch);
-        transpose(&c.buf_t, &mut c.buf, py, px);
-        c.ifft_x.process_with_scratch(&mut c.buf, &mut c.scratch);
+        c.inverse_data();
         for j in 0..ny {
             for i in 0..nx {
                 let w = c.buf[j * px + i];
@@ -369,6 +408,26 @@ fn fast_size(m: usize) -> usize {
             r == 1
         })
         .expect("there is always a larger 7-smooth number")
+}
+
+/// `dst[i stride + j] = src[j cols + i]` for the first `rows` rows of `src` (rows of `cols`).
+fn transpose_part(
+    src: &[Complex64],
+    dst: &mut [Complex64],
+    cols: usize,
+    rows: usize,
+    stride: usize,
+) {
+    const B: usize = 16;
+    for jb in (0..rows).step_by(B) {
+        for ib in (0..cols).step_by(B) {
+            for j in jb..(jb + B).min(rows) {
+                for i in ib..(ib + B).min(cols) {
+                    dst[i * stride + j] = src[j * cols + i];
+                }
+            }
+        }
+    }
 }
 
 /// `dst` (cols rows of `rows`) = transpose of `src` (rows rows of cols).

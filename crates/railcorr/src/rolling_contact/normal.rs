@@ -304,6 +304,8 @@ pub struct NormalPcg {
     fft_cost: f64,
     c: RowSpans,
     t: RowSpans,
+    /// The whole grid (the final product).
+    all: RowSpans,
     member: Vec<bool>,
     target: Vec<bool>,
     r: Vec<f64>,
@@ -329,6 +331,11 @@ impl NormalPcg {
             fft_cost,
             c: RowSpans::new(a.ny),
             t: RowSpans::new(a.ny),
+            all: {
+                let mut all = RowSpans::new(a.ny);
+                all.set(a.nx, |_| true);
+                all
+            },
             member: vec![false; n],
             target: vec![false; n],
             r: vec![0.0; n],
@@ -387,7 +394,8 @@ impl NormalPcg {
         self.target.copy_from_slice(&self.member);
         let member = &self.member;
         self.c.set(nx, |k| member[k]);
-        self.t = self.c.clone();
+        self.t.lo.copy_from_slice(&self.c.lo);
+        self.t.hi.copy_from_slice(&self.c.hi);
         let mut refresh = true;
         let mut approach = q_fixed.unwrap_or(0.0);
         let mut residual = f64::INFINITY;
@@ -578,13 +586,11 @@ impl NormalPcg {
             }
         }
         // the displacement everywhere (deformed distance of the solution)
-        let mut all = RowSpans::new(self.a.ny);
-        all.set(nx, |_| true);
         let member = &self.member;
         self.c.set(nx, |k| member[k] && p[k] > 0.0);
         let direct = self.c.covered() as f64 * n as f64;
         if direct <= self.fft_cost {
-            apply_spans(&self.a, p, u, &self.c, &all);
+            apply_spans(&self.a, p, u, &self.c, &self.all);
         } else {
             self.fa.apply(p, u);
         }
