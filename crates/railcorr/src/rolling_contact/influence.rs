@@ -636,6 +636,43 @@ pub fn apply_pair_spans(
     }
 }
 
+/// A 2 x 2 tangential product `(A11 vx + A12 vy, A12 vx + A22 vy)` by the cheaper of the
+/// restricted direct product ([`apply_pair_spans`]) and the FFT pair ([`PairConvolver`]).
+pub struct PairOperator {
+    k: [Kernel; 3],
+    fft: PairConvolver,
+    /// Whole-grid FFT product cost in multiply-adds of the direct product.
+    fft_cost: f64,
+}
+
+impl PairOperator {
+    pub fn new(k: [Kernel; 3], fft_cost: f64) -> Self {
+        PairOperator {
+            fft: PairConvolver::new(&k[0], &k[1], &k[2]),
+            k,
+            fft_cost,
+        }
+    }
+    /// `u = A v` on the targets `tgt` from the sources in `src` (v zero outside them).
+    #[allow(clippy::too_many_arguments)]
+    pub fn apply(
+        &mut self,
+        vx: &[f64],
+        vy: &[f64],
+        ux: &mut [f64],
+        uy: &mut [f64],
+        src: &RowSpans,
+        tgt: &RowSpans,
+    ) {
+        if 1.5 * src.covered() as f64 * tgt.covered() as f64 <= self.fft_cost {
+            let k = &self.k;
+            apply_pair_spans(&k[0], &k[1], &k[2], vx, vy, ux, uy, src, tgt);
+        } else {
+            self.fft.apply(vx, vy, ux, uy);
+        }
+    }
+}
+
 /// Vollebregt's FFT-based approximate inverse (J. Comput. Phys. 257, 2014, §4; CONTACT's
 /// `fft_makePrec`, src/m_aijpj.f90): the circulant embedding (period 2 nx x 2 ny) of the
 /// block-Toeplitz matrix is inverted exactly in Fourier space, and its coefficients over the

@@ -19,7 +19,7 @@ pub mod normal;
 pub mod tangential;
 pub mod tangential_cg;
 
-use influence::{Component, InfluenceOperator, Kernel};
+use influence::{Component, InfluenceOperator, Kernel, PairOperator, RowSpans};
 pub use normal::NormalCondition;
 use normal::{solve_normal, NormalPcg, NormalWorkspace};
 use std::fmt;
@@ -661,6 +661,13 @@ pub struct ContactSolver {
     lw: tangential::LineWorkspace,
     /// Transient: A(rolling_step), with the step it was built for.
     shifted: Option<(f64, TangentialOps)>,
+    /// CG path, transient: A(rolling_step) as one pair operator, the row spans of the
+    /// previous tractions and of the whole grid, and its output (issue 9).
+    shifted_pair: Option<(f64, PairOperator)>,
+    src_prev: RowSpans,
+    all_rows: RowSpans,
+    wx: Vec<f64>,
+    wy: Vec<f64>,
     /// Dissimilar materials only (K != 0).
     coupling: Option<CouplingOps>,
     ws: NormalWorkspace,
@@ -750,6 +757,15 @@ impl ContactSolver {
             lw: tangential::LineWorkspace::new(grid.nx),
             tdx: TangentialOps::new(kdx, settings.fft_threshold),
             shifted: None,
+            shifted_pair: None,
+            src_prev: RowSpans::new(grid.ny),
+            all_rows: {
+                let mut a = RowSpans::new(grid.ny);
+                a.set(grid.nx, |_| true);
+                a
+            },
+            wx: vec![0.0; n],
+            wy: vec![0.0; n],
             coupling: if material.coupling != 0.0 {
                 Some(CouplingOps::new(&grid, &material, settings.fft_threshold))
             } else {
@@ -871,6 +887,46 @@ impl ContactSolver {
         if let Some(prev) = previous {
             let nnz_prev = prev.pressure.iter().filter(|p| **p > 0.0).count();
             match problem.motion {
+                Motion::Transient { rolling_step, .. } if self.pair0.is_some() => {
+                    // CG path: one pair product, restricted to the rows of the previous
+                    // tractions when cheaper than the FFT pair
+                    if !matches!(&self.shifted_pair, Some((s, _)) if *s == rolling_step) {
+                        let k = tangential_kernels(&g, &self.material, rolling_step);
+                        self.shifted_pair = Some((
+                            rolling_step,
+                            PairOperator::new([k.c11, k.c12, k.c22], fft_cost(&g)),
+                        ));
+                    }
+                    let op = &mut self.shifted_pair.as_mut().expect("built above").1;
+                    let (tx, ty) = (&prev.traction_x, &prev.traction_y);
+                    self.src_prev.set(g.nx, |k| tx[k] != 0.0 || ty[k] != 0.0);
+                    op.apply(
+                        tx,
+                        ty,
+                        &mut self.wx,
+                        &mut self.wy,
+                        &self.src_prev,
+                        &self.all_rows,
+                    );
+                    for k in 0..n {
+                        self.base_x[k] -= self.wx[k];
+                        self.base_y[k] -= self.wy[k];
+                    }
+                    if let Some(cp) = self.coupling.as_mut() {
+                        // - A_t3(step) p'_n: the previous pressure's tangential displacement
+                        cp.add_shifted(
+                            &g,
+                            &self.material,
+                            rolling_step,
+                            self.settings.fft_threshold,
+                            &prev.pressure,
+                            &mut self.base_x,
+                            &mut self.base_y,
+                            &mut self.tmp,
+                            nnz_prev,
+                        );
+                    }
+                }
                 Motion::Transient { rolling_step, .. } => {
                     let rebuild = match &self.shifted {
                         Some((s, _)) => *s != rolling_step,
