@@ -260,7 +260,7 @@ def _solver(
     tol: float,
     max_iter: int,
     check_edges: bool,
-    spin_offset: float = 0.5,
+    spin_offset: float = 1.0 / 6.0,
     solver: str = "cg",
 ):
     key = (
@@ -321,7 +321,7 @@ def solve(
     tolerance: float = 1e-8,
     max_iterations: int = 500,
     check_edges: bool = True,
-    spin_offset: float = 0.5,
+    spin_offset: float = 1.0 / 6.0,
     solver: str = "cg",
 ) -> ContactResult:
     """Solves one rolling-contact problem (see the module docstring and DESIGN.md §3).
@@ -333,8 +333,8 @@ def solve(
     previous result continues it; rolling_step=None is steady rolling (frictional work then per
     metre rolled). friction: f or (static f, kinetic f'). A solve that does not converge in
     ``max_iterations`` returns ``converged=False`` and warns. spin_offset (-): where along the
-    step the spin's rigid slip is evaluated, as a fraction of the step (1/6 CONTACT's
-    discretisation, 1/2 the midpoint, which closes the discrete energy balance exactly).
+    step the spin's rigid slip is evaluated, as a fraction of the step (default 1/6, CONTACT's
+    discretisation; 1/2 the midpoint, which closes the discrete energy balance exactly).
     solver: "cg" (FFT-based CG, issue 9) or "gauss-seidel" (the previous line solver).
     """
     if method not in ("kalker", "fastsim"):

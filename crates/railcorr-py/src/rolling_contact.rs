@@ -65,7 +65,7 @@ fn arr<'py>(
 impl PySolver {
     /// grid = (nx, ny, dx, dy, x0, y0); material = (G, nu, Kalker's K); settings as keywords.
     #[new]
-    #[pyo3(signature = (nx, ny, dx, dy, x0, y0, shear_modulus, poisson, coupling=0.0, tol_normal=1e-8, tol_tangential=1e-8, max_iter_normal=500, max_iter_tangential=500, max_iter_coupling=100, max_iter_friction=200, check_edges=true, spin_offset=0.5, solver="cg"))]
+    #[pyo3(signature = (nx, ny, dx, dy, x0, y0, shear_modulus, poisson, coupling=0.0, tol_normal=1e-8, tol_tangential=1e-8, max_iter_normal=500, max_iter_tangential=500, max_iter_coupling=100, max_iter_friction=200, check_edges=true, spin_offset=None, solver="cg"))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         nx: usize,
@@ -84,7 +84,7 @@ impl PySolver {
         max_iter_coupling: usize,
         max_iter_friction: usize,
         check_edges: bool,
-        spin_offset: f64,
+        spin_offset: Option<f64>,
         solver: &str,
     ) -> PyResult<Self> {
         let solver = match solver {
@@ -97,7 +97,8 @@ impl PySolver {
             }
         };
         let settings = Settings {
-            spin_offset,
+            // None: the engine's default (CONTACT's 1/6)
+            spin_offset: spin_offset.unwrap_or(Settings::default().spin_offset),
             solver,
             tol_normal,
             tol_tangential,

@@ -293,7 +293,10 @@ pub struct Settings {
     /// spin coefficients C23 nearer Kalker's converged values on a given grid (docs/
     /// validation.md); 1/2 is the midpoint of the path, which integrates the rigid slip exactly
     /// and closes the discrete frictional-energy balance (patch work = forces x creepages) to
-    /// round-off. Shifts are unaffected. Allowed 0 to 1.
+    /// round-off. Shifts are unaffected. Default 1/6; allowed 0 to 1. (In CONTACT the offset
+    /// applies to both rolling types, `is_roll` = T=2 or T=3 in set_tang_rhs, and steady rolling
+    /// forces dq = dx, check_roll_stepsize: a transient sequence with dq = dx has the steady
+    /// problem's rigid slip, here as there.)
     pub spin_offset: f64,
     /// The algorithms (default: [`SolverPath::ConjugateGradient`]).
     pub solver: SolverPath,
@@ -318,9 +321,8 @@ impl Default for Settings {
             relaxation: 1.0,
             max_iter_coupling: 100,
             max_iter_friction: 200,
-            // CONTACT's 1/6 is not yet the default: with it and f' < f the hysteresis limit of
-            // kinetic_friction_transient_converges_to_steady differs from steady by one element
-            spin_offset: 0.5,
+            // CONTACT's discretisation (kin%facphi = 1/6, kincns_init, src/m_hierarch_data.f90)
+            spin_offset: 1.0 / 6.0,
             solver: SolverPath::ConjugateGradient,
             extrapolate: true,
         }
@@ -826,7 +828,37 @@ impl ContactSolver {
         if let Some(prev) = previous {
             out.traction_x.copy_from_slice(&prev.traction_x);
             out.traction_y.copy_from_slice(&prev.traction_y);
-            out.state.copy_from_slice(&prev.state);
+            match problem.motion {
+                Motion::Transient { rolling_step, .. }
+                    if problem.friction.kinetic_coef < problem.friction.static_coef =>
+                {
+                    // f' < f: the incoming states are the memory of slip (solve_coulomb), and
+                    // that memory is the material particle's: the particle now at x was at
+                    // x + rolling_step in the previous step (Eq. 24's path). Taken from the
+                    // same grid element instead, a transient sequence with dq = dx could settle
+                    // on a partition that the steady solution of the same discretisation does
+                    // not have (a particle re-adhering at a stick traction above f' p3 it had
+                    // never fallen below; found with CONTACT's spin offset 1/6, issue 9). As
+                    // CONTACT, whose memory of the previous time (muv, sv, uv) is shifted by dq
+                    // along the rolling direction in set_prev_data (src/m_sdis.f90, via
+                    // gf3_dq_shift, src/m_gridfunc.f90); states are discrete, so the element
+                    // holding x + dq is taken; a particle from beyond the grid comes from
+                    // outside the contact.
+                    let m = (rolling_step / g.dx).round() as usize;
+                    for j in 0..g.ny {
+                        for i in 0..g.nx {
+                            out.state[j * g.nx + i] = if i + m < g.nx {
+                                prev.state[j * g.nx + i + m]
+                            } else {
+                                tangential::OUTSIDE
+                            };
+                        }
+                    }
+                }
+                // f' = f: the states only seed the partition, the grid's own is the better guess
+                // (like the tractions)
+                _ => out.state.copy_from_slice(&prev.state),
+            }
         }
         // CG path, transient: the chain of this solver's own solutions continues
         let chained = self.pair0.is_some()
