@@ -19,7 +19,7 @@ pub mod normal;
 pub mod tangential;
 pub mod tangential_cg;
 
-use influence::{Component, InfluenceOperator, Kernel};
+use influence::{Component, InfluenceOperator, Kernel, PairOperator, RowSpans};
 pub use normal::NormalCondition;
 use normal::{solve_normal, NormalPcg, NormalWorkspace};
 use std::fmt;
@@ -293,10 +293,19 @@ pub struct Settings {
     /// spin coefficients C23 nearer Kalker's converged values on a given grid (docs/
     /// validation.md); 1/2 is the midpoint of the path, which integrates the rigid slip exactly
     /// and closes the discrete frictional-energy balance (patch work = forces x creepages) to
-    /// round-off. Shifts are unaffected. Allowed 0 to 1.
+    /// round-off. Shifts are unaffected. Default 1/6; allowed 0 to 1. (In CONTACT the offset
+    /// applies to both rolling types, `is_roll` = T=2 or T=3 in set_tang_rhs, and steady rolling
+    /// forces dq = dx, check_roll_stepsize: a transient sequence with dq = dx has the steady
+    /// problem's rigid slip, here as there.)
     pub spin_offset: f64,
     /// The algorithms (default: [`SolverPath::ConjugateGradient`]).
     pub solver: SolverPath,
+    /// CG path, transient steps: start from the linear extrapolation in time `2 p' - p''` of
+    /// the previous two steps' pressures and tractions (when `previous` is the last solution
+    /// this solver produced, and the one before it is known) instead of `p'` (issue 9: the
+    /// wear loop's gap changes smoothly from step to step, and the extrapolation leaves a
+    /// second-order error). Only the start of the iterations changes, not the solution.
+    pub extrapolate: bool,
 }
 
 impl Default for Settings {
@@ -312,10 +321,10 @@ impl Default for Settings {
             relaxation: 1.0,
             max_iter_coupling: 100,
             max_iter_friction: 200,
-            // CONTACT's 1/6 is not yet the default: with it and f' < f the hysteresis limit of
-            // kinetic_friction_transient_converges_to_steady differs from steady by one element
-            spin_offset: 0.5,
+            // CONTACT's discretisation (kin%facphi = 1/6, kincns_init, src/m_hierarch_data.f90)
+            spin_offset: 1.0 / 6.0,
             solver: SolverPath::ConjugateGradient,
+            extrapolate: true,
         }
     }
 }
@@ -599,6 +608,34 @@ impl CouplingOps {
     }
 }
 
+/// The last two transient solutions this solver produced (pressure, tractions), for the
+/// extrapolated warm start (`Settings::extrapolate`).
+struct History {
+    last: [Vec<f64>; 3],
+    before: [Vec<f64>; 3],
+    have_last: bool,
+    have_before: bool,
+}
+
+impl History {
+    fn new(n: usize) -> Self {
+        let z = || [vec![0.0; n], vec![0.0; n], vec![0.0; n]];
+        History {
+            last: z(),
+            before: z(),
+            have_last: false,
+            have_before: false,
+        }
+    }
+    /// `prev` is the last solution produced (bitwise).
+    fn continues(&self, prev: &ContactSolution) -> bool {
+        self.have_last
+            && prev.pressure == self.last[0]
+            && prev.traction_x == self.last[1]
+            && prev.traction_y == self.last[2]
+    }
+}
+
 /// Cost of one whole-grid FFT product of the CG path in multiply-adds of the restricted
 /// direct product (a measured ratio, docs/performance.md "issue 9"): the products pick the
 /// cheaper of the two.
@@ -626,6 +663,13 @@ pub struct ContactSolver {
     lw: tangential::LineWorkspace,
     /// Transient: A(rolling_step), with the step it was built for.
     shifted: Option<(f64, TangentialOps)>,
+    /// CG path, transient: A(rolling_step) as one pair operator, the row spans of the
+    /// previous tractions and of the whole grid, and its output (issue 9).
+    shifted_pair: Option<(f64, PairOperator)>,
+    src_prev: RowSpans,
+    all_rows: RowSpans,
+    wx: Vec<f64>,
+    wy: Vec<f64>,
     /// Dissimilar materials only (K != 0).
     coupling: Option<CouplingOps>,
     ws: NormalWorkspace,
@@ -641,6 +685,7 @@ pub struct ContactSolver {
     /// CG path: the tangential products A(0) by FFT and the CG work arrays.
     pair0: Option<TangentialOperator>,
     cg: CgWorkspace,
+    history: History,
     xc: Vec<f64>,
     yc: Vec<f64>,
 }
@@ -708,11 +753,21 @@ impl ContactSolver {
             op33: InfluenceOperator::new(k33, if cg_path { 0 } else { settings.fft_threshold }),
             pair0,
             cg: CgWorkspace::new(n),
+            history: History::new(n),
             t0: TangentialOps::new(k0, settings.fft_threshold),
             steady_k,
             lw: tangential::LineWorkspace::new(grid.nx),
             tdx: TangentialOps::new(kdx, settings.fft_threshold),
             shifted: None,
+            shifted_pair: None,
+            src_prev: RowSpans::new(grid.ny),
+            all_rows: {
+                let mut a = RowSpans::new(grid.ny);
+                a.set(grid.nx, |_| true);
+                a
+            },
+            wx: vec![0.0; n],
+            wy: vec![0.0; n],
             coupling: if material.coupling != 0.0 {
                 Some(CouplingOps::new(&grid, &material, settings.fft_threshold))
             } else {
@@ -773,7 +828,55 @@ impl ContactSolver {
         if let Some(prev) = previous {
             out.traction_x.copy_from_slice(&prev.traction_x);
             out.traction_y.copy_from_slice(&prev.traction_y);
-            out.state.copy_from_slice(&prev.state);
+            match problem.motion {
+                Motion::Transient { rolling_step, .. }
+                    if problem.friction.kinetic_coef < problem.friction.static_coef =>
+                {
+                    // f' < f: the incoming states are the memory of slip (solve_coulomb), and
+                    // that memory is the material particle's: the particle now at x was at
+                    // x + rolling_step in the previous step (Eq. 24's path). Taken from the
+                    // same grid element instead, a transient sequence with dq = dx could settle
+                    // on a partition that the steady solution of the same discretisation does
+                    // not have (a particle re-adhering at a stick traction above f' p3 it had
+                    // never fallen below; found with CONTACT's spin offset 1/6, issue 9). As
+                    // CONTACT, whose memory of the previous time (muv, sv, uv) is shifted by dq
+                    // along the rolling direction in set_prev_data (src/m_sdis.f90, via
+                    // gf3_dq_shift, src/m_gridfunc.f90); states are discrete, so the element
+                    // holding x + dq is taken; a particle from beyond the grid comes from
+                    // outside the contact.
+                    let m = (rolling_step / g.dx).round() as usize;
+                    for j in 0..g.ny {
+                        for i in 0..g.nx {
+                            out.state[j * g.nx + i] = if i + m < g.nx {
+                                prev.state[j * g.nx + i + m]
+                            } else {
+                                tangential::OUTSIDE
+                            };
+                        }
+                    }
+                }
+                // f' = f: the states only seed the partition, the grid's own is the better guess
+                // (like the tractions)
+                _ => out.state.copy_from_slice(&prev.state),
+            }
+        }
+        // CG path, transient: the chain of this solver's own solutions continues
+        let chained = self.pair0.is_some()
+            && matches!(problem.motion, Motion::Transient { .. })
+            && previous.is_some_and(|prev| self.history.continues(prev));
+        if chained && self.settings.extrapolate && self.history.have_before {
+            // linear extrapolation in time of pressure and tractions (clamped p >= 0)
+            let hs = &self.history;
+            for k in 0..n {
+                let pk = 2.0 * hs.last[0][k] - hs.before[0][k];
+                out.pressure[k] = if hs.last[0][k] > 0.0 {
+                    pk.max(0.0)
+                } else {
+                    0.0
+                };
+                out.traction_x[k] = 2.0 * hs.last[1][k] - hs.before[1][k];
+                out.traction_y[k] = 2.0 * hs.last[2][k] - hs.before[2][k];
+            }
         }
         for k in 0..n {
             if !out.traction_x[k].is_finite() || !out.traction_y[k].is_finite() {
@@ -816,6 +919,46 @@ impl ContactSolver {
         if let Some(prev) = previous {
             let nnz_prev = prev.pressure.iter().filter(|p| **p > 0.0).count();
             match problem.motion {
+                Motion::Transient { rolling_step, .. } if self.pair0.is_some() => {
+                    // CG path: one pair product, restricted to the rows of the previous
+                    // tractions when cheaper than the FFT pair
+                    if !matches!(&self.shifted_pair, Some((s, _)) if *s == rolling_step) {
+                        let k = tangential_kernels(&g, &self.material, rolling_step);
+                        self.shifted_pair = Some((
+                            rolling_step,
+                            PairOperator::new([k.c11, k.c12, k.c22], fft_cost(&g)),
+                        ));
+                    }
+                    let op = &mut self.shifted_pair.as_mut().expect("built above").1;
+                    let (tx, ty) = (&prev.traction_x, &prev.traction_y);
+                    self.src_prev.set(g.nx, |k| tx[k] != 0.0 || ty[k] != 0.0);
+                    op.apply(
+                        tx,
+                        ty,
+                        &mut self.wx,
+                        &mut self.wy,
+                        &self.src_prev,
+                        &self.all_rows,
+                    );
+                    for k in 0..n {
+                        self.base_x[k] -= self.wx[k];
+                        self.base_y[k] -= self.wy[k];
+                    }
+                    if let Some(cp) = self.coupling.as_mut() {
+                        // - A_t3(step) p'_n: the previous pressure's tangential displacement
+                        cp.add_shifted(
+                            &g,
+                            &self.material,
+                            rolling_step,
+                            self.settings.fft_threshold,
+                            &prev.pressure,
+                            &mut self.base_x,
+                            &mut self.base_y,
+                            &mut self.tmp,
+                            nnz_prev,
+                        );
+                    }
+                }
                 Motion::Transient { rolling_step, .. } => {
                     let rebuild = match &self.shifted {
                         Some((s, _)) => *s != rolling_step,
@@ -1231,6 +1374,22 @@ impl ContactSolver {
         }
         out.motion = Some(problem.motion);
         self.totals(out);
+        if self.pair0.is_some() {
+            let hs = &mut self.history;
+            if matches!(problem.motion, Motion::Transient { .. }) {
+                if chained {
+                    std::mem::swap(&mut hs.last, &mut hs.before);
+                }
+                hs.have_before = chained;
+                hs.last[0].copy_from_slice(&out.pressure);
+                hs.last[1].copy_from_slice(&out.traction_x);
+                hs.last[2].copy_from_slice(&out.traction_y);
+                hs.have_last = true;
+            } else {
+                hs.have_last = false;
+                hs.have_before = false;
+            }
+        }
         Ok(())
     }
 
