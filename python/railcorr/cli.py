@@ -124,10 +124,13 @@ def growth(
     band_max: Annotated[
         float, typer.Option(help="Highest one-third-octave band centre (m of wavelength).")
     ] = 1.0,
-    reference: Annotated[
-        bool,
-        typer.Option(help="Run smooth rails too and take their wear off every run's."),
-    ] = True,
+    method: Annotated[
+        str,
+        typer.Option(
+            help="How the roughness-driven wear is taken: antisymmetric ((W(+R) - W(-R)) / 2, "
+            "two runs a seed), reference (W(+R) less one smooth-rail run's), none."
+        ),
+    ] = "antisymmetric",
     receptance: Annotated[
         bool,
         typer.Option(
@@ -157,7 +160,7 @@ def growth(
         seeds=seeds or None,
         passages=passages,
         bands=(band_min, band_max),
-        reference=reference,
+        method=method,
         receptance=receptance,
         start=start,
         end=end,

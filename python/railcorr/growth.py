@@ -11,16 +11,19 @@ phase = arg(sum W R*). Growth > 0: the wear deepens the roughness's troughs (the
 < 0: it levels them out. Per wheel and per rail; over several seeds (independent roughness
 realisations) for the statistical spread.
 
-With ``reference`` (default), one more passage on smooth rails (no roughness, no corrugation) is
-run and its wear taken off every run's: what remains is the wear the roughness causes (the
-sleeper-passing and curving wear of smooth rails does not correlate with the roughness but would
-add scatter to every band).
+The wear the roughness causes, linear part (``method``, docs/model.md "Growth-rate spectrum"):
+"antisymmetric" (default) runs each seed twice, on +R and on -R (the same irregularity with its
+sign turned, written as a measured roughness file), and takes W_lin = (W(+R) - W(-R)) / 2: the
+smooth-rail wear and every even-order term of the wear's response cancel, what is left is
+linear in R to O(R^2) relative. "reference" runs +R and, once, smooth rails (no roughness, no
+corrugation) and takes W(+R) - W(0): the even-order terms stay in. "none": W(+R) as it is.
 """
 
 from __future__ import annotations
 
 import json
 import math
+import tempfile
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
@@ -45,8 +48,14 @@ L) is then no wider than the band (0.23/lambda)."""
 MIN_ELEMENTS = 4
 """Grid elements (along the rail) per wavelength of the band's lower edge at least."""
 
-REFERENCE_SEED = -1
-"""The ``seed`` label of the smooth-rail reference run in the along-rail arrays."""
+METHODS = ("antisymmetric", "reference", "none")
+"""How the roughness-driven wear is taken from the runs (``growth(method=...)``)."""
+
+SAMPLES_PER_WAVELENGTH = 32
+"""Samples per shortest wavelength of the +R / -R irregularity files (the engine interpolates a
+measured roughness linearly; the estimator reads the same samples, so R is the engine's exactly;
+the piecewise-linear interpolant differs from the cosines by (k h)^2 / 8 < 5e-3 of the amplitude
+at the shortest wavelength, content that is then in the file, not an error of the estimate)."""
 
 
 # ---------------------------------------------------------------- the initial roughness
@@ -145,6 +154,63 @@ def initial_depth(sc: dict, rail: int, s: np.ndarray, y: np.ndarray) -> np.ndarr
             xs, ws = _read_measured(f)
             out += np.interp(s, xs, ws, left=0.0, right=0.0)[:, None]
     return out
+
+
+def signed_irregularity(
+    sc: Scenario, folder: Path, reach: tuple[float, float]
+) -> tuple[Scenario, Scenario]:
+    """The scenario `sc` with its initial vertical irregularity along the rail (``[corrugation]``
+    cosine and ``[roughness]``, each rail) as measured-roughness files in `folder`, with sign +
+    and with sign - (corrugation none, roughness kind "file"): the +R and -R runs of the
+    antisymmetric method. Sampled over `reach` (m along the track, the runs' wheels stay inside)
+    at SAMPLES_PER_WAVELENGTH per shortest wavelength, plus a measured file's own points; zero
+    before the corrugated stretch and the roughness start as the engine has it."""
+    d = sc.to_dict()
+    c, r = d["corrugation"], d["roughness"]
+    if c["kind"] == "cosine2d":
+        raise RailcorrError(
+            'corrugation.kind = "cosine2d": the antisymmetric growth method writes the '
+            "irregularity as a measured roughness (one depth per point along the rail, the same "
+            'across the head); use corrugation.kind = "cosine" or method = "reference"'
+        )
+    lams = []
+    if c["kind"] == "cosine" and c["depth"] > 0:
+        lams.append(float(c["wavelength"]))
+    if r["kind"] == "spectrum":
+        lams.append(float(r["wavelength_min"]))
+    lo, hi = max(0.0, float(reach[0])), float(reach[1])
+    pts = [np.array([lo, hi])]
+    if lams:
+        h = min(lams) / SAMPLES_PER_WAVELENGTH
+        pts.append(lo + h * np.arange(int(math.ceil((hi - lo) / h)) + 1))
+    t0 = float(d["curve"]["tangent_length"])
+    if lo < t0 < hi:
+        pts.append(np.array([t0]))  # the corrugated stretch's start, a kink of the cosine's
+    if r["kind"] == "file":
+        for f in (r["file_high"], r["file_low"]):
+            if f:
+                xs, _ = _read_measured(f)
+                pts.append(xs[(xs >= lo) & (xs <= hi)])
+    s = np.unique(np.concatenate(pts))
+    s = s[(s >= lo) & (s <= hi)]
+    base = dict(d, dent={**d["dent"], "kind": "none"})
+    high = 1 if d["curve"]["direction"] == "left" else 0
+    folder.mkdir(parents=True, exist_ok=True)
+    out = []
+    for sign, tag in ((1.0, "plus"), (-1.0, "minus")):
+        files = {}
+        for rail, key in ((high, "file_high"), (1 - high, "file_low")):
+            v = sign * initial_depth(base, rail, s, np.zeros(1))[:, 0]
+            path = folder / f"{tag}_{key}.txt"
+            np.savetxt(
+                path,
+                np.column_stack([s, v]),
+                fmt="%.17g",
+                header=f"{tag} irregularity of the {key[5:]} rail: distance m, depth m",
+            )
+            files[key] = str(path)
+        out.append(sc.replace(corrugation={"kind": "none"}, roughness={"kind": "file", **files}))
+    return out[0], out[1]
 
 
 # ---------------------------------------------------------------- along the rail
@@ -422,20 +488,22 @@ def growth(
     passages: int = 1,
     *,
     bands: tuple[float, float] = BANDS,
-    reference: bool = True,
+    method: str = "antisymmetric",
     start: float | None = None,
     end: float | None = None,
     table: tuple[float, int, float, int] | None = None,
     receptance: bool = False,
     progress: Callable[[str, int, float], object] | None = None,
 ) -> xr.Dataset:
-    """The growth-rate spectrum (kind ``growth``): one run of `passages` passages with wear per
-    seed of the ``[roughness]`` spectrum (default: the scenario's seed and the next two; one run
-    if the roughness is not seeded, e.g. a single-wavelength corrugation), plus one on smooth rails
-    (`reference`) whose wear is taken off; per one-third-octave band of wavelength with centres in
-    `bands` (m), the growth rate, phase and shift per wheel and rail (``spectrum_of``).
-    ``receptance``: also compute the track's receptance for its peaks and the coupled
-    wheel/track resonances (``track_marks``). ``progress(run_label, passage, fraction)``."""
+    """The growth-rate spectrum (kind ``growth``): per seed of the ``[roughness]`` spectrum
+    (default: the scenario's seed and the next two; one if the roughness is not seeded, e.g. a
+    single-wavelength corrugation) runs of `passages` passages with wear, from which the wear the
+    roughness causes is taken by `method` (METHODS, module docstring): "antisymmetric" (+R and
+    -R per seed), "reference" (+R per seed and one smooth-rail run), "none" (+R); per
+    one-third-octave band of wavelength with centres in `bands` (m), the growth rate, phase and
+    shift per wheel and rail (``spectrum_of``). ``receptance``: also compute the track's
+    receptance for its peaks and the coupled wheel/track resonances (``track_marks``).
+    ``progress(run_label, passage, fraction)``."""
     sc = load_scenario(scenario)
     _check(sc)
     if passages < 1:
@@ -458,6 +526,10 @@ def growth(
             f"seeds = {seeds}: the initial roughness is not seeded (roughness.kind = "
             f'"{sc["roughness"]["kind"]}"): one run'
         )
+    if method not in METHODS:
+        raise RailcorrError(
+            f'method = "{method}": must be one of {", ".join(repr(m) for m in METHODS)}'
+        )
     kw = {"start": start, "end": end, "table": table}
 
     def run(label: str, s: Scenario) -> xr.Dataset:
@@ -468,14 +540,31 @@ def growth(
         return ev
 
     runs = []
+    label = (lambda seed: f"seed {seed}") if seeded else (lambda seed: "run")
+    opts = {"bands": (lo, hi), "receptance": receptance}
+    if method == "antisymmetric":
+        d = sc.to_dict()
+        cv = d["curve"]
+        track = cv["tangent_length"] + cv["transition_length"] + cv["circular_length"]
+        # the wheels stay within 10 m of the bogie (the engine's roughness table has the same)
+        reach = (0.0 if start is None else start - 10.0, (track if end is None else end) + 10.0)
+        negative = []
+        with tempfile.TemporaryDirectory(prefix="railcorr-growth-") as tmp:
+            for seed in seeds:
+                s = sc.replace(roughness={"seed": seed}) if seeded else sc
+                plus, minus = signed_irregularity(s, Path(tmp) / f"seed-{seed}", reach)
+                runs.append((seed, plus, run(f"{label(seed)}, +R", plus)))
+                negative.append((minus, run(f"{label(seed)}, -R", minus)))
+            # the files are read back for R: the dataset is made while they exist
+            return growth_dataset(sc, runs, None, negative=negative, **opts)
     for seed in seeds:
         s = sc.replace(roughness={"seed": seed}) if seeded else sc
-        runs.append((seed, s, run(f"seed {seed}" if seeded else "run", s)))
+        runs.append((seed, s, run(label(seed), s)))
     ref = None
-    if reference:
+    if method == "reference":
         smooth = sc.replace(roughness={"kind": "none"}, corrugation={"kind": "none"})
         ref = run("smooth-rail reference", smooth)
-    return growth_dataset(sc, runs, ref, bands=(lo, hi), receptance=receptance)
+    return growth_dataset(sc, runs, ref, **opts)
 
 
 def growth_dataset(
@@ -483,19 +572,28 @@ def growth_dataset(
     runs: Sequence[tuple[int, Scenario, xr.Dataset]],
     ref: xr.Dataset | None,
     *,
+    negative: Sequence[tuple[Scenario, xr.Dataset]] | None = None,
     bands: tuple[float, float] = BANDS,
     receptance: bool = False,
 ) -> xr.Dataset:
-    """The growth Dataset from the runs (seed, its scenario, its evolution Dataset) and the
-    smooth-rail reference (or None): the depths along the rail (``wear_along_rail``,
+    """The growth Dataset from the runs (seed, its scenario, its evolution Dataset) on +R and
+    either the runs on -R (`negative`, the same order: the antisymmetric part (W(+R) - W(-R)) / 2
+    of the wear and of the surfaces is taken) or the smooth-rail reference `ref` (its wear and
+    surface taken off) or neither: the depths along the rail (``wear_along_rail``,
     ``roughness_along_rail`` (seed, passage, wheel, x) and per rail), the bands and their
     spectrum (``spectrum_of``), the track's marks."""
     from railcorr.results import stamp
 
+    if negative is not None and (ref is not None or len(negative) != len(runs)):
+        raise RailcorrError(
+            "growth_dataset: give one -R run per +R run, and no reference with them"
+        )
+    method = "antisymmetric" if negative is not None else "reference" if ref is not None else "none"
     first = runs[0][2]
     xs_all = np.asarray(first["x"])
     xs = np.asarray(worn(first)["x"])
-    for _, _, ev in runs[1:] + ([(0, sc, ref)] if ref is not None else []):
+    others = [ev for _, _, ev in runs[1:]] + [ev for _, ev in negative or []]
+    for ev in others + ([ref] if ref is not None else []):
         if not np.array_equal(np.asarray(ev["x"]), xs_all):
             raise RailcorrError("the runs' wear grids differ: no common growth spectrum")
     if xs.size < 16:
@@ -507,15 +605,25 @@ def growth_dataset(
     zone = float(xs[-1] - xs[0] + dx)
     refs = _surfaces(ref, json.loads(ref.attrs["scenario"]), xs) if ref is not None else None
     wear_w, rough_w, wear_r, rough_r = [], [], [], []
-    for _, s, ev in runs:
+    depth = lambda ev: np.asarray(  # noqa: E731
+        ev["wear_depth"].sel(x=xs).transpose("passage", "wheel", "x", "y")
+    )
+    for i, (_, s, ev) in enumerate(runs):
         srf = _surfaces(ev, s.to_dict(), xs)
-        if refs is not None:
+        wd = depth(ev)
+        if negative is not None:
+            # W_lin = (W(+R) - W(-R)) / 2, the surfaces likewise (R itself, + the leading
+            # wheel's and earlier passages' W_lin); the constant wear from the even part
+            s_neg, ev_neg = negative[i]
+            neg = _surfaces(ev_neg, s_neg.to_dict(), xs)
+            srf = {k: 0.5 * (srf[k] - neg[k]) for k in srf}
+            wd = 0.5 * (wd + depth(ev_neg))
+        elif refs is not None:
             for k in ("wheel_wear", "rail_wear"):
                 srf[k] = srf[k] - refs[k]
             # the reference's own wear is smooth-rail wear: take it off the surfaces too
             srf["wheel_surface"] = srf["wheel_surface"] - refs["wheel_surface"]
             srf["rail_surface"] = srf["rail_surface"] - refs["rail_surface"]
-        wd = np.asarray(ev["wear_depth"].sel(x=xs).transpose("passage", "wheel", "x", "y"))
         cw = wd.mean(axis=(0, 2))  # constant wear across the head per wheel (wheel, y)
         cr = np.stack([cw[0] + cw[2], cw[1] + cw[3]])
         wear_w.append(_across(srf["wheel_wear"], cw[None]))
@@ -536,7 +644,11 @@ def growth_dataset(
                     "units": "m",
                     "long_name": "vertical wear depth of each wheel in each passage "
                     "along the rail (mean across the head weighted by its constant wear)"
-                    + (", the smooth-rail reference's taken off" if ref is not None else ""),
+                    + {
+                        "antisymmetric": ", (W(+R) - W(-R)) / 2",
+                        "reference": ", the smooth-rail reference's taken off",
+                        "none": "",
+                    }[method],
                 },
             ),
             "roughness_along_rail": (
@@ -618,7 +730,7 @@ def growth_dataset(
             "speed": v,
             "bands_from": bands[0],
             "bands_to": bands[1],
-            "reference": int(ref is not None),
+            "method": method,
             "seeds": ", ".join(str(s) for s in seeds),
             "resolution": (
                 f"a band is resolvable if the fully worn zone ({zone:.4g} m) holds at least "
@@ -630,10 +742,17 @@ def growth_dataset(
                 "growth = Re(sum W R*) / sum |R|^2 over the band's wavenumbers; W, R: transforms "
                 "of the wear per passage and of the surface it ran on, depths along the rail "
                 "(mean across the head weighted by the constant wear), vertical, material "
-                "missing > 0, mean and trend off, Hann window; > 0: the band grows"
+                "missing > 0, mean and trend off, Hann window; > 0: the band grows; W the "
+                + {
+                    "antisymmetric": "antisymmetric part (W(+R) - W(-R)) / 2 (linear in R to "
+                    "O(R^2)), R likewise",
+                    "reference": "wear less the smooth-rail run's, R less its wear",
+                    "none": "wear as it is",
+                }[method]
             ),
             "run_seconds": float(
                 sum(float(e.attrs.get("run_seconds", 0.0)) for _, _, e in runs)
+                + sum(float(e.attrs.get("run_seconds", 0.0)) for e in others[len(runs) - 1 :])
                 + (float(ref.attrs.get("run_seconds", 0.0)) if ref is not None else 0.0)
             ),
         }
@@ -716,6 +835,7 @@ def coupled_resonances(rec_ds: xr.Dataset, sc: Scenario, load: float) -> np.ndar
 
 __all__ = [
     "BANDS",
+    "METHODS",
     "band_table",
     "coupled_resonances",
     "cross_spectra",
@@ -723,6 +843,7 @@ __all__ = [
     "growth_dataset",
     "initial_depth",
     "roughness_components",
+    "signed_irregularity",
     "spectrum_of",
     "third_octave_bands",
     "track_marks",

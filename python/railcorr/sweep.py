@@ -8,7 +8,7 @@ A sweep file (TOML)::
                                 # "growth"
     [options]                   # options of the kind (passage: start, end, table, shift_lead;
                                 # evolution: passages, start, end, table; growth: seeds,
-                                # passages, bands, reference, start, end)
+                                # passages, bands, method, start, end)
     start = 88.0                # m, bogie distance where each passage starts
     end = 94.0                  # m, and where it stops
     [grid]                      # every combination of these (each key a dimension)
@@ -346,9 +346,9 @@ def _growth_run(sc: Scenario, options: dict[str, Any]) -> xr.Dataset:
         kw["seeds"] = [int(s) for s in options["seeds"]]
     if options.get("bands") is not None:
         kw["bands"] = (float(options["bands"][0]), float(options["bands"][1]))
-    return growth(
-        sc, passages=options.get("passages") or 1, reference=options.get("reference", True), **kw
-    )
+    if options.get("method") is not None:
+        kw["method"] = str(options["method"])
+    return growth(sc, passages=options.get("passages") or 1, **kw)
 
 
 def _growth_reduce(ds: xr.Dataset) -> xr.Dataset:
@@ -377,6 +377,12 @@ def _seeds(v) -> str | None:
     return None if ok else "must be a list of distinct integers >= 0"
 
 
+def _growth_method(v) -> str | None:
+    from railcorr.growth import METHODS
+
+    return None if v is None or v in METHODS else f"must be one of {', '.join(METHODS)}"
+
+
 def _bands(v) -> str | None:
     if v is None:
         return None
@@ -394,7 +400,9 @@ register(
             "seeds": Option(list, "-", None, "roughness.seed of each run", _seeds),
             "passages": Option(int, "-", None, "passages of each run (default 1)", _passages),
             "bands": Option(list, "m", None, "[lowest, highest] band centre", _bands),
-            "reference": Option(bool, "-", None, "take a smooth-rail run's wear off"),
+            "method": Option(
+                str, "-", None, "antisymmetric (default), reference or none", _growth_method
+            ),
             "start": Option(
                 float, "m", None, "bogie distance where each passage starts", _positive_distance
             ),

@@ -1,7 +1,7 @@
 """``railcorr growth``: the growth-rate spectrum of a scenario's broadband roughness (or of its
-single-wavelength corrugation): runs the seeds' passages with wear and the smooth-rail
-reference, writes DIR/growth.nc (kind ``growth``), the figures and DIR/report.html, prints the
-summary."""
+single-wavelength corrugation): runs the seeds' passages with wear (on +R and -R, or with the
+smooth-rail reference: ``method``), writes DIR/growth.nc (kind ``growth``), the figures and
+DIR/report.html, prints the summary."""
 
 from __future__ import annotations
 
@@ -25,7 +25,7 @@ def growth_command(
     seeds: list[int] | None = None,
     passages: int = 1,
     bands: tuple[float, float] | None = None,
-    reference: bool = True,
+    method: str = "antisymmetric",
     receptance: bool = True,
     start: float | None = None,
     end: float | None = None,
@@ -48,7 +48,7 @@ def growth_command(
             scenario,
             seeds=seeds,
             passages=passages,
-            reference=reference,
+            method=method,
             receptance=receptance,
             start=start,
             end=end,
