@@ -457,7 +457,13 @@ def growth_summary(ds: xr.Dataset) -> Summary:
     out.lines.append(
         f"growth-rate spectrum from {seeds} run{'s' if seeds > 1 else ''} (roughness.seed "
         f"{ds.attrs.get('seeds', '')}) of {ds.sizes['passage']} passage(s)"
-        + (", the smooth-rail reference's wear taken off" if ds.attrs.get("reference") else "")
+        + {
+            "antisymmetric": ", each on +R and -R: wear (W(+R) - W(-R)) / 2",
+            "reference": ", the smooth-rail reference's wear taken off",
+        }.get(
+            str(ds.attrs.get("method", "none" if not ds.attrs.get("reference") else "reference")),
+            "",
+        )
     )
     out.lines.append(str(ds.attrs.get("definition", "")))
     out.lines.append(str(ds.attrs.get("resolution", "")))
