@@ -31,6 +31,7 @@ fn options(
             ..p
         },
         after_zone: after_zone.unwrap_or(d.after_zone),
+        ..d
     }
 }
 

@@ -3,7 +3,10 @@
 //! run (a 40 kflop dot product, as the passage bench), on the default scenario (S1002/UIC60,
 //! zone 90 m into the curve, 3.2 m). Plain timing (a passage is seconds to minutes).
 //!
-//! `cargo bench -p railcorr --bench evolution [-- passages grid_ny zone_length]`
+//! `cargo bench -p railcorr --bench evolution [-- passages grid_ny zone_length lead_in]`
+//! (`lead_in`, m: start the first passage with the leading wheelset this far before the zone
+//! instead of at the start of the alignment; a quick first passage for profiling the later
+//! ones).
 
 use railcorr::evolution::{Evolution, EvolutionOptions};
 use railcorr::Scenario;
@@ -23,6 +26,11 @@ fn main() {
     if let Some(&l) = args.get(2) {
         sc.wear.zone_length = l;
     }
+    let mut opts = EvolutionOptions::default();
+    if let Some(&d) = args.get(3) {
+        let lt = sc.vehicle.half_wheelbase;
+        opts.passage.start = Some(sc.curve.tangent_length + sc.wear.zone_start - lt - d);
+    }
     let pd: Vec<f64> = (0..20_000).map(|i| (i as f64).sin()).collect();
     let qd: Vec<f64> = (0..20_000).map(|i| (i as f64).cos()).collect();
     let reps = 20_000;
@@ -38,7 +46,7 @@ fn main() {
     black_box(sink);
     let base = t0.elapsed().as_secs_f64() / reps as f64;
     let t = Instant::now();
-    let mut e = match Evolution::new(&sc, EvolutionOptions::default()) {
+    let mut e = match Evolution::new(&sc, opts) {
         Ok(e) => e,
         Err(err) => {
             eprintln!("{}", err.message);
@@ -52,14 +60,27 @@ fn main() {
         match e.run_passage(&mut |_, _| true) {
             Ok(p) => {
                 let w = t.elapsed().as_secs_f64();
+                // Mean elements in contact per solve and the share of patches solved per step.
+                let g = &e.params.grid;
+                let (mut elems, mut n) = (0.0, 0usize);
+                for (a, t) in p.zone.contact_area.iter().zip(&p.zone.time) {
+                    if t.is_finite() && *a > 0.0 {
+                        elems += a / (g.dx * g.dy);
+                        n += 1;
+                    }
+                }
                 println!(
-                    "passage {} ({}): {w:.1} s = {:.3e} baselines; {} solves, {:.1} s of solves (both threads' wall time), {:.2} ms per solve",
+                    "passage {} ({}): {w:.1} s = {:.3e} baselines; dynamics {:.1} s ({} steps); {} solves ({} sequence starts), {:.1} s of solves summed over the threads = {:.2} ms per solve, {:.0} elements in contact per solve",
                     p.passage,
                     if p.reused { "later, reused" } else { "first" },
                     w / base,
+                    p.dynamics_seconds,
+                    p.record.steps,
                     p.solves,
+                    p.starts,
                     p.wear_seconds,
-                    1e3 * p.wear_seconds / p.solves.max(1) as f64
+                    1e3 * p.wear_seconds / p.solves.max(1) as f64,
+                    elems / n.max(1) as f64,
                 );
             }
             Err(err) => {

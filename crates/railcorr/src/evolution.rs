@@ -22,7 +22,10 @@ use crate::contact_geometry::WheelsetGeometry;
 use crate::excitation::Excitation;
 use crate::passage::{Passage, PassageError, PassageOptions, PassageRecord, RunState};
 use crate::rail_surface::RailSurface;
-use crate::wear_zone::{patch_tracks, PatchTrack, WearLoop, WearParams, ZoneRecord, PATCHES};
+use crate::wear_zone::{
+    patch_queues, patch_tracks, PatchQueue, PatchTrack, WearLoop, WearParams, ZoneQueue,
+    ZoneRecord, PATCHES,
+};
 use crate::Scenario;
 use std::sync::Arc;
 
@@ -41,13 +44,25 @@ pub struct EvolutionOptions {
     pub passage: PassageOptions,
     /// Distance the trailing wheelset runs past the zone end before a passage stops, m.
     pub after_zone: f64,
+    /// Integration steps per batch of the wear loop (None: those of `BATCH_ELEMENTS` rolling
+    /// steps): the crossings queued by the dynamics over a batch are solved together, the
+    /// patches in parallel, while the dynamics run the next batch. Numerics only: the results
+    /// are bitwise the same for any batch (`crate::wear_zone`); at most a quarter of the
+    /// wheelbase of travel.
+    pub batch_steps: Option<usize>,
 }
+
+/// Rolling steps (element lengths) of travel per batch of the wear loop by default: 16 x 0.8 mm
+/// = 12.8 mm, 144 integration steps at 80 km/h and 4 us; the patches' solves of a batch take
+/// ~0.1 s, against which the hand-over costs nothing.
+pub const BATCH_ELEMENTS: f64 = 16.0;
 
 impl Default for EvolutionOptions {
     fn default() -> Self {
         EvolutionOptions {
             passage: PassageOptions::default(),
             after_zone: 1.0,
+            batch_steps: None,
         }
     }
 }
@@ -73,9 +88,13 @@ pub struct PassageWear {
     pub max_depth_change: f64,
     /// Volume that fell outside the surface grid, m^3.
     pub dropped_volume: f64,
-    /// Contact solves and their wall time, s.
+    /// Contact solves (transient steps), the sequences among them started from a steady
+    /// solution, and their wall time summed over the threads, s.
     pub solves: usize,
+    pub starts: usize,
     pub wear_seconds: f64,
+    /// Wall time of this call's dynamics (concurrent with the solves), s.
+    pub dynamics_seconds: f64,
 }
 
 /// The evolution study of a scenario.
@@ -88,6 +107,9 @@ pub struct Evolution {
     excitation: Excitation,
     surface: Arc<RailSurface>,
     patches: Vec<PatchTrack>,
+    queues: Vec<PatchQueue>,
+    /// Integration steps per batch of the wear loop.
+    batch_steps: usize,
     contrib: Vec<Vec<f64>>,
     saved: Option<RunState>,
     /// Bogie position where the pre-zone state is saved, m (None: no reuse).
@@ -147,6 +169,15 @@ impl Evolution {
             geo.flange_zone_y,
         )?;
         let n = grid.len();
+        // A batch of at most a quarter wheelbase of travel: what a trailing wheel reads of the
+        // leading wheel's wear lies a wheelbase behind it, deposited long before (two batches).
+        let dt = passage.zhai.dt;
+        let v = passage.system.speed;
+        let max_steps = ((0.5 * lt / (v * dt)).floor() as usize).max(1);
+        let batch_steps = options
+            .batch_steps
+            .unwrap_or_else(|| (BATCH_ELEMENTS * params.grid.dx / (v * dt)).ceil() as usize)
+            .clamp(1, max_steps);
         let fingerprint = fnv(format!(
             "{}|{:?}|{:?}|{:?}|{}",
             sc.to_json(),
@@ -161,12 +192,15 @@ impl Evolution {
             options: EvolutionOptions {
                 passage: popts,
                 after_zone: options.after_zone,
+                batch_steps: Some(batch_steps),
             },
             excitation: Excitation::from_scenario(sc)?,
             passage,
             params,
             surface: Arc::new(RailSurface::new(grid)),
             patches,
+            queues: patch_queues(),
+            batch_steps,
             contrib: vec![vec![0.0; n]; PATCHES],
             saved: None,
             save_at,
@@ -222,28 +256,54 @@ impl Evolution {
                 rs
             }
         };
+        let dyn0 = if reused { rs.record.seconds } else { 0.0 };
         let last = rs.last_step();
+        let mut queue = ZoneQueue::new(&self.params, &mut self.queues, dt);
         let mut wl = WearLoop::new(
             &self.params,
             &self.excitation,
             &self.surface,
             &mut self.patches,
             &mut self.contrib,
-            dt,
         );
+        let passage = &mut self.passage;
         if !rs.record.interrupted {
             // A patch that cannot be solved stops the run at the next progress call.
             let failed = wl.failed.clone();
             let mut check = |f: f64, s: f64| {
                 !failed.load(std::sync::atomic::Ordering::Relaxed) && progress(f, s)
             };
-            self.passage.advance(&mut rs, last, &mut check, &mut wl)?;
+            // The pipeline: the dynamics of batch n + 1 (this thread) queue their crossings
+            // while the crossings of batch n are solved on rayon's threads; then batch n is
+            // recorded and deposited, and batch n + 1 handed over.
+            let mut pending = 0;
+            loop {
+                let until = (rs.step + self.batch_steps).min(last);
+                let more = rs.step < last;
+                let stopped = rayon::in_place_scope(|scope| {
+                    if pending > 0 {
+                        let wl = &mut wl;
+                        scope.spawn(move |_| wl.solve_batch());
+                    }
+                    if more {
+                        passage.advance(&mut rs, until, &mut check, &mut queue)
+                    } else {
+                        Ok(false)
+                    }
+                })?;
+                wl.finish_batch();
+                if !more || stopped || wl.failed.load(std::sync::atomic::Ordering::Relaxed) {
+                    break;
+                }
+                pending = wl.take_batch(&mut queue);
+            }
         }
         if let Some(e) = wl.error() {
             return Err(PassageError::new(e));
         }
         let zone = std::mem::take(&mut wl.record);
-        let (dropped, solves, wear_seconds) = (wl.dropped, wl.solves(), wl.solve_seconds);
+        let (dropped, solves, wear_seconds) = (wl.dropped, wl.solves(), wl.solve_seconds());
+        let starts = wl.starts();
         drop(wl);
         let grid = &self.surface.grid;
         let rho = self.params.density;
@@ -266,6 +326,7 @@ impl Evolution {
                     .sum::<f64>();
         }
         let interrupted = rs.record.interrupted;
+        let dynamics_seconds = rs.record.seconds - dyn0;
         let mut max_change: f64 = 0.0;
         if !interrupted {
             let mut s = (*self.surface).clone();
@@ -290,7 +351,9 @@ impl Evolution {
             max_depth_change: max_change,
             dropped_volume: dropped,
             solves,
+            starts,
             wear_seconds,
+            dynamics_seconds,
         })
     }
 
@@ -438,6 +501,7 @@ mod tests {
                 ..PassageOptions::default()
             },
             after_zone: 0.2,
+            ..EvolutionOptions::default()
         };
         (sc, opts)
     }
@@ -498,22 +562,30 @@ mod tests {
     }
 
     #[test]
-    fn the_wear_is_bitwise_the_same_on_one_and_two_threads() {
-        // The patches of a step are solved in parallel and deposited in a fixed order.
+    fn the_wear_is_bitwise_the_same_on_one_and_two_threads_and_any_batch() {
+        // The patches of a batch are solved in parallel and deposited in a fixed order, and
+        // nothing a patch or the dynamics read depends on the batch (module doc of
+        // `crate::wear_zone`): one thread with the default batch (144 steps), two threads with
+        // it, and two threads solving after every integration step (the loop before batching)
+        // give the same bits.
         let (sc, opts) = small("");
-        let run = |threads: usize| {
+        let run = |threads: usize, batch: Option<usize>| {
             let pool = rayon::ThreadPoolBuilder::new()
                 .num_threads(threads)
                 .build()
                 .unwrap();
             pool.install(|| {
-                let mut e = Evolution::new(&sc, opts.clone()).unwrap();
+                let mut o = opts.clone();
+                o.batch_steps = batch;
+                let mut e = Evolution::new(&sc, o).unwrap();
                 let p = e.run_passage(&mut |_, _| true).unwrap();
+                assert!(p.solves > 0);
                 (p.wear_by_wheel, p.zone, p.record.data)
             })
         };
-        let (a, b) = (run(1), run(2));
+        let (a, b, c) = (run(1, None), run(2, None), run(2, Some(1)));
         assert!(a.0 == b.0 && a.1 == b.1 && a.2 == b.2);
+        assert!(a.0 == c.0 && a.1 == c.1 && a.2 == c.2);
     }
 
     #[test]

@@ -23,9 +23,15 @@
 //! solution at the same inputs is taken as the previous step (the wheel has been rolling with
 //! these tractions), then the transient steps follow; an unloaded patch ends its sequence.
 //!
-//! Parallel: the patches to solve in an integration step (at most 8) are solved on rayon's
-//! threads, each whole by one thread; their wear is deposited afterwards in a fixed order
-//! (wheel, patch, element): bitwise the same on any thread count.
+//! Parallel, in batches: the dynamics queue the crossings ([`ZoneQueue`]); every batch of
+//! integration steps (`EvolutionOptions::batch_steps`), the queued crossings of all patches are
+//! solved together, each patch's in order on one thread, the patches in parallel, while the
+//! dynamics run on to the next batch (`crate::evolution`); the wear is deposited afterwards in
+//! a fixed order (wheel, patch, step, element). Nothing read by the dynamics or by another
+//! patch depends on the batch: the dynamics read the surface at the passage's start, and a
+//! trailing wheel reads the leading wheel's wear a wheelbase (2.5 m) behind it, deposited long
+//! before; so the results are bitwise the same on any thread count and any batch length (a
+//! test checks both).
 
 use crate::coupled::{CoupledState, CoupledWork, PatchReport};
 use crate::excitation::Excitation;
@@ -198,7 +204,36 @@ struct Inputs {
     place: PatchPlace,
 }
 
-/// The state of one patch's transient sequence.
+/// The crossings of one patch still to be solved (the dynamics' side of the loop): filled by
+/// [`ZoneQueue`] while the dynamics run, handed to the patch's [`PatchTrack`] in batches.
+#[derive(Clone, Debug, Default)]
+pub struct PatchQueue {
+    /// The next rolling step to cross.
+    next_k: usize,
+    /// The patch's report at the previous integration step (time, s).
+    prev: Option<(f64, PatchReport)>,
+    jobs: Vec<Inputs>,
+}
+
+impl PatchQueue {
+    fn reset(&mut self) {
+        self.next_k = 0;
+        self.prev = None;
+        self.jobs.clear();
+    }
+}
+
+/// The crossing queues of the eight patches (one per patch, index 2 wheel + patch).
+pub fn patch_queues() -> Vec<PatchQueue> {
+    (0..PATCHES)
+        .map(|_| PatchQueue {
+            jobs: Vec::with_capacity(64),
+            ..PatchQueue::default()
+        })
+        .collect()
+}
+
+/// The state of one patch's transient sequence (the solving side of the loop).
 pub struct PatchTrack {
     wheel: usize,
     solver: ContactSolver,
@@ -207,14 +242,18 @@ pub struct PatchTrack {
     /// Index in `sol` of the last solution; whether it is a valid previous step.
     cur: usize,
     has_prev: bool,
-    /// The next rolling step to cross.
-    next_k: usize,
-    prev: Option<(f64, PatchReport)>,
+    /// The batch being solved, in the order of the rolling steps.
     jobs: Vec<Inputs>,
-    /// Wear of this integration step: (s, y, volume m^3) per element.
+    /// Per job: stick, slip, contact area, work, other work.
+    out: Vec<[f64; 5]>,
+    /// Wear of the batch: (s, y, volume m^3) per element.
     deposits: Vec<(f64, f64, f64)>,
     error: Option<String>,
     solves: usize,
+    /// Sequences started (from a steady solution).
+    starts: usize,
+    /// Wall time of this patch's solves, s.
+    seconds: f64,
 }
 
 impl PatchTrack {
@@ -235,12 +274,13 @@ impl PatchTrack {
             sol: [ContactSolution::for_grid(&g), ContactSolution::for_grid(&g)],
             cur: 0,
             has_prev: false,
-            next_k: 0,
-            prev: None,
-            jobs: Vec::with_capacity(8),
-            deposits: Vec::with_capacity(4 * g.len()),
+            jobs: Vec::with_capacity(64),
+            out: Vec::with_capacity(64),
+            deposits: Vec::with_capacity(64 * g.len()),
             error: None,
             solves: 0,
+            starts: 0,
+            seconds: 0.0,
         })
     }
 
@@ -255,25 +295,26 @@ impl PatchTrack {
         }
         self.cur = 0;
         self.solves = 0;
+        self.starts = 0;
+        self.seconds = 0.0;
         self.has_prev = false;
-        self.next_k = 0;
-        self.prev = None;
         self.jobs.clear();
+        self.out.clear();
         self.deposits.clear();
         self.error = None;
     }
 
-    /// Solves the queued steps in order; fills the record's entries through `rec` (one per
-    /// job: stick, slip, contact areas, work, other work) and the deposits.
-    #[allow(clippy::too_many_arguments)]
+    /// Solves the batch's steps in order; fills `out` (one entry per job: stick, slip, contact
+    /// areas, work, other work) and the deposits.
     fn run_jobs(
         &mut self,
         params: &WearParams,
         excitation: &Excitation,
         surface: &SurfaceGrid,
         wear: &[&[f64]],
-        out: &mut Vec<[f64; 5]>,
     ) {
+        let t0 = std::time::Instant::now();
+        let mut out = std::mem::take(&mut self.out);
         out.clear();
         self.deposits.clear();
         let g = params.grid;
@@ -307,6 +348,7 @@ impl PatchTrack {
             let mut r = Ok(());
             if !self.has_prev {
                 // Start of a sequence: the steady state at these inputs as the previous step.
+                self.starts += 1;
                 r = self.solver.solve(
                     &problem(Motion::Steady {
                         creepage: job.creepage,
@@ -369,84 +411,43 @@ impl PatchTrack {
             out.push([sol.stick_area, sol.slip_area, sol.contact_area, w, wo]);
         }
         self.jobs = jobs;
+        self.out = out;
+        self.seconds += t0.elapsed().as_secs_f64();
     }
 }
 
-/// The wear loop of one passage: a [`PassageObserver`].
-pub struct WearLoop<'a> {
+/// The dynamics' side of the wear loop of one passage: a [`PassageObserver`] that queues the
+/// crossings x_k of every patch with its inputs interpolated to the crossing; nothing is solved
+/// here (the batches are solved by [`WearLoop`], concurrently with the next stretch of the
+/// dynamics: `crate::evolution`).
+pub struct ZoneQueue<'a> {
     params: &'a WearParams,
-    excitation: &'a Excitation,
-    /// The surface at the start of the passage.
-    base: &'a RailSurface,
-    patches: &'a mut [PatchTrack],
-    /// This passage's wear of each patch (p = 2 wheel + patch), normal depth on the grid.
-    pub contrib: &'a mut [Vec<f64>],
-    pub record: ZoneRecord,
+    queues: &'a mut [PatchQueue],
+    nk: usize,
     dt: f64,
-    /// Volume that fell outside the surface grid, m^3 (0 unless the patch left the head).
-    pub dropped: f64,
-    results: Vec<Vec<[f64; 5]>>,
-    pub solve_seconds: f64,
-    /// Set when a patch failed: the passage can stop (`crate::evolution` checks it).
-    pub failed: std::sync::Arc<std::sync::atomic::AtomicBool>,
 }
 
-impl<'a> WearLoop<'a> {
-    /// A loop for one passage.
-    pub fn new(
-        params: &'a WearParams,
-        excitation: &'a Excitation,
-        base: &'a RailSurface,
-        patches: &'a mut [PatchTrack],
-        contrib: &'a mut [Vec<f64>],
-        dt: f64,
-    ) -> Self {
-        for p in patches.iter_mut() {
-            p.reset(params);
+impl<'a> ZoneQueue<'a> {
+    /// The queues of one passage (emptied).
+    pub fn new(params: &'a WearParams, queues: &'a mut [PatchQueue], dt: f64) -> Self {
+        for q in queues.iter_mut() {
+            q.reset();
         }
-        for c in contrib.iter_mut() {
-            c.iter_mut().for_each(|v| *v = 0.0);
-        }
-        WearLoop {
-            record: ZoneRecord::new(params),
+        ZoneQueue {
+            nk: params.steps(),
             params,
-            excitation,
-            base,
-            patches,
-            contrib,
+            queues,
             dt,
-            dropped: 0.0,
-            results: (0..PATCHES).map(|_| Vec::with_capacity(8)).collect(),
-            solve_seconds: 0.0,
-            failed: Default::default(),
         }
-    }
-
-    /// The first error of a patch, as one line naming the contact grid settings.
-    pub fn error(&self) -> Option<String> {
-        self.patches.iter().find_map(|p| {
-            p.error.as_ref().map(|e| {
-                let g = self.params.grid;
-                format!(
-                    "contact.grid_nx = {}, contact.grid_ny = {}, contact.grid_dx = {} m, contact.grid_dy = {} m: the wear-zone contact of wheel {} does not fit ({e}); enlarge grid_nx/grid_ny (3 to 1024) or the element size",
-                    g.nx, g.ny, g.dx, g.dy, p.wheel + 1
-                )
-            })
-        })
-    }
-
-    /// Solves made.
-    pub fn solves(&self) -> usize {
-        self.patches.iter().map(|p| p.solves).sum()
     }
 
     /// Queues the crossings of patch `p` between its previous report and `rep` (time `t`).
     fn queue(&mut self, p: usize, t: f64, rep: &PatchReport) {
-        let nk = self.record.nk;
+        let nk = self.nk;
         let dx = self.params.grid.dx;
         let z0 = self.params.zone[0];
         let side = (p / 2) % 2;
-        let pt = &mut self.patches[p];
+        let pt = &mut self.queues[p];
         if let Some((t0, r0)) = pt.prev {
             while pt.next_k < nk {
                 let xk = z0 + pt.next_k as f64 * dx;
@@ -487,33 +488,122 @@ impl<'a> WearLoop<'a> {
     }
 }
 
-impl PassageObserver for WearLoop<'_> {
+impl PassageObserver for ZoneQueue<'_> {
     fn observe(&mut self, step: usize, _st: &CoupledState, work: &CoupledWork) {
         let t = step as f64 * self.dt;
         let (z0, z1) = (self.params.zone[0], self.params.zone[1]);
-        let mut n_jobs = 0;
         for p in 0..PATCHES {
             let rep = work.wheels[p / 2].patch[p % 2];
             // Only near the zone: the contact point within a step of it.
             if rep.s < z0 - 1e-2 || rep.s > z1 + 1e-2 {
-                self.patches[p].prev = Some((t, rep));
+                self.queues[p].prev = Some((t, rep));
                 continue;
             }
             self.queue(p, t, &rep);
-            n_jobs += self.patches[p].jobs.len();
         }
-        if n_jobs == 0 {
-            return;
+    }
+}
+
+/// The solving side of the wear loop of one passage: takes the queued crossings in batches
+/// ([`WearLoop::take_batch`]), solves each patch's batch in order on rayon's threads
+/// ([`WearLoop::solve_batch`], one patch whole on one thread, the patches in parallel) and
+/// records and deposits their wear in a fixed order ([`WearLoop::finish_batch`]: wheel,
+/// patch, rolling step, element): bitwise the same on any thread count and any batch length
+/// (each patch deposits into its own field, in the order of its steps; what a patch reads of
+/// another's wear is metres behind it, long deposited: docs/model.md, "Wear").
+pub struct WearLoop<'a> {
+    params: &'a WearParams,
+    excitation: &'a Excitation,
+    /// The surface at the start of the passage.
+    base: &'a RailSurface,
+    patches: &'a mut [PatchTrack],
+    /// This passage's wear of each patch (p = 2 wheel + patch), normal depth on the grid.
+    pub contrib: &'a mut [Vec<f64>],
+    pub record: ZoneRecord,
+    /// Volume that fell outside the surface grid, m^3 (0 unless the patch left the head).
+    pub dropped: f64,
+    /// Set when a patch failed: the passage can stop (`crate::evolution` checks it).
+    pub failed: std::sync::Arc<std::sync::atomic::AtomicBool>,
+}
+
+impl<'a> WearLoop<'a> {
+    /// A loop for one passage.
+    pub fn new(
+        params: &'a WearParams,
+        excitation: &'a Excitation,
+        base: &'a RailSurface,
+        patches: &'a mut [PatchTrack],
+        contrib: &'a mut [Vec<f64>],
+    ) -> Self {
+        for p in patches.iter_mut() {
+            p.reset(params);
         }
-        let t0 = std::time::Instant::now();
+        for c in contrib.iter_mut() {
+            c.iter_mut().for_each(|v| *v = 0.0);
+        }
+        WearLoop {
+            record: ZoneRecord::new(params),
+            params,
+            excitation,
+            base,
+            patches,
+            contrib,
+            dropped: 0.0,
+            failed: Default::default(),
+        }
+    }
+
+    /// The first error of a patch, as one line naming the contact grid settings.
+    pub fn error(&self) -> Option<String> {
+        self.patches.iter().find_map(|p| {
+            p.error.as_ref().map(|e| {
+                let g = self.params.grid;
+                format!(
+                    "contact.grid_nx = {}, contact.grid_ny = {}, contact.grid_dx = {} m, contact.grid_dy = {} m: the wear-zone contact of wheel {} does not fit ({e}); enlarge grid_nx/grid_ny (3 to 1024) or the element size",
+                    g.nx, g.ny, g.dx, g.dy, p.wheel + 1
+                )
+            })
+        })
+    }
+
+    /// Solves made (transient steps).
+    pub fn solves(&self) -> usize {
+        self.patches.iter().map(|p| p.solves).sum()
+    }
+
+    /// Sequences started from a steady solution (zone entry, a patch coming into contact).
+    pub fn starts(&self) -> usize {
+        self.patches.iter().map(|p| p.starts).sum()
+    }
+
+    /// Wall time of the solves summed over the patches (= over the threads), s.
+    pub fn solve_seconds(&self) -> f64 {
+        self.patches.iter().map(|p| p.seconds).sum()
+    }
+
+    /// Moves the crossings queued so far into the batch (the previous batch must be finished);
+    /// returns their number.
+    pub fn take_batch(&mut self, queue: &mut ZoneQueue) -> usize {
+        let mut n = 0;
+        for (pt, q) in self.patches.iter_mut().zip(queue.queues.iter_mut()) {
+            debug_assert!(pt.jobs.is_empty());
+            std::mem::swap(&mut pt.jobs, &mut q.jobs);
+            n += pt.jobs.len();
+        }
+        n
+    }
+
+    /// Solves the batch: each patch's steps in order, the patches in parallel.
+    pub fn solve_batch(&mut self) {
         let (params, exc, base) = (self.params, self.excitation, self.base);
         let grid = &base.grid;
         let contrib: &[Vec<f64>] = self.contrib;
         // The surface each wheel reads: the passage's start, plus the leading wheel's wear of
         // this passage for a trailing wheel (wheels 3, 4 after 1, 2 on the same rail).
-        let run = |(p, (pt, out)): (usize, (&mut PatchTrack, &mut Vec<[f64; 5]>))| {
+        let run = |(p, pt): (usize, &mut PatchTrack)| {
             if pt.jobs.is_empty() {
-                out.clear();
+                pt.out.clear();
+                pt.deposits.clear();
                 return;
             }
             let wheel = p / 2;
@@ -521,29 +611,25 @@ impl PassageObserver for WearLoop<'_> {
             let base_f: &[f64] = &base.depth[rail];
             if wheel >= 2 {
                 let lead = [&contrib[2 * rail][..], &contrib[2 * rail + 1][..], base_f];
-                pt.run_jobs(params, exc, grid, &lead, out);
+                pt.run_jobs(params, exc, grid, &lead);
             } else {
-                pt.run_jobs(params, exc, grid, &[base_f], out);
+                pt.run_jobs(params, exc, grid, &[base_f]);
             }
         };
-        if n_jobs >= 2 {
-            self.patches
-                .par_iter_mut()
-                .zip(self.results.par_iter_mut())
-                .enumerate()
-                .for_each(run);
+        if self.patches.iter().filter(|p| !p.jobs.is_empty()).count() >= 2 {
+            self.patches.par_iter_mut().enumerate().for_each(run);
         } else {
-            self.patches
-                .iter_mut()
-                .zip(self.results.iter_mut())
-                .enumerate()
-                .for_each(run);
+            self.patches.iter_mut().enumerate().for_each(run);
         }
-        // Record and deposit in a fixed order.
+    }
+
+    /// Records and deposits the solved batch in a fixed order; empties it.
+    pub fn finish_batch(&mut self) {
         let nk = self.record.nk;
+        let grid = &self.base.grid;
         for p in 0..PATCHES {
             let pt = &mut self.patches[p];
-            for (job, r) in pt.jobs.iter().zip(&self.results[p]) {
+            for (job, r) in pt.jobs.iter().zip(&pt.out) {
                 let idx = p * nk + job.k;
                 let rec = &mut self.record;
                 rec.time[idx] = job.time;
@@ -557,6 +643,7 @@ impl PassageObserver for WearLoop<'_> {
                 rec.frictional_work_other[idx] = r[4];
             }
             pt.jobs.clear();
+            pt.out.clear();
             for &(s, y, v) in &pt.deposits {
                 self.dropped += grid.deposit(&mut self.contrib[p], s, y, v);
             }
@@ -566,7 +653,6 @@ impl PassageObserver for WearLoop<'_> {
                     .store(true, std::sync::atomic::Ordering::Relaxed);
             }
         }
-        self.solve_seconds += t0.elapsed().as_secs_f64();
     }
 }
 
@@ -631,7 +717,6 @@ mod tests {
         creepage: [f64; 3],
     ) -> (Vec<f64>, Vec<[f64; 5]>) {
         let mut field = vec![0.0; surf.grid.len()];
-        let mut out = Vec::new();
         let mut all = Vec::new();
         for k in 0..params.steps() {
             let mut pl = place;
@@ -643,13 +728,13 @@ mod tests {
                 creepage,
                 place: pl,
             });
-            pt.run_jobs(params, exc, &surf.grid, &[&surf.depth[1]], &mut out);
+            pt.run_jobs(params, exc, &surf.grid, &[&surf.depth[1]]);
             pt.jobs.clear();
             assert!(pt.error.is_none(), "{:?}", pt.error);
             for &(s, y, v) in &pt.deposits {
                 assert_eq!(surf.grid.deposit(&mut field, s, y, v), 0.0);
             }
-            all.extend_from_slice(&out);
+            all.extend_from_slice(&pt.out);
         }
         (field, all)
     }
