@@ -92,6 +92,9 @@ pub struct PassageWear {
     /// solution, and their wall time summed over the threads, s.
     pub solves: usize,
     pub starts: usize,
+    /// Iterations of the transient solves summed: normal (CG iterations), tangential (the
+    /// solver's count: products of the CG path, sweeps of the line solver).
+    pub iterations: [usize; 2],
     pub wear_seconds: f64,
     /// Wall time of this call's dynamics (concurrent with the solves), s.
     pub dynamics_seconds: f64,
@@ -304,6 +307,7 @@ impl Evolution {
         let zone = std::mem::take(&mut wl.record);
         let (dropped, solves, wear_seconds) = (wl.dropped, wl.solves(), wl.solve_seconds());
         let starts = wl.starts();
+        let iterations = wl.iterations();
         drop(wl);
         let grid = &self.surface.grid;
         let rho = self.params.density;
@@ -352,6 +356,7 @@ impl Evolution {
             dropped_volume: dropped,
             solves,
             starts,
+            iterations,
             wear_seconds,
             dynamics_seconds,
         })

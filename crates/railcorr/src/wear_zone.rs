@@ -54,6 +54,9 @@ crate::error::input_error!(
 /// Wheels x patches.
 pub const PATCHES: usize = 8;
 
+/// Relative tolerance of both contact problems in the wear loop (`WearParams::settings`).
+pub const TOLERANCE: f64 = 1e-4;
+
 /// Which frictional work a rolling step deposits (`wear.frictional_work`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum WorkDefinition {
@@ -108,11 +111,14 @@ impl WearParams {
     pub fn from_scenario(sc: &Scenario) -> Result<Self, WearError> {
         let c = &sc.contact;
         let zs = sc.curve.tangent_length + sc.wear.zone_start;
-        // The dynamics' creepages and loads are good to a few digits; 1e-6 (relative) is
-        // below what they carry (docs/performance.md, "Wear").
+        // Tolerance 1e-4 (relative) for both problems, chosen by measurement (example
+        // wear_tolerance, docs/performance.md "Evolution study"): against 1e-8 the wear of a
+        // passage differs by < 2e-5 of its largest depth and < 4e-5 of the range of its
+        // variation along the rail, with 28 % fewer products than 1e-6; 1e-3 moves the
+        // variation by 7e-4 of its range.
         let settings = Settings {
-            tol_normal: 1e-6,
-            tol_tangential: 1e-6,
+            tol_normal: TOLERANCE,
+            tol_tangential: TOLERANCE,
             displacements: false,
             ..Settings::default()
         };
@@ -252,6 +258,8 @@ pub struct PatchTrack {
     solves: usize,
     /// Sequences started (from a steady solution).
     starts: usize,
+    /// Iterations of the transient solves: normal CG iterations, tangential products.
+    iterations: [usize; 2],
     /// Wall time of this patch's solves, s.
     seconds: f64,
 }
@@ -280,6 +288,7 @@ impl PatchTrack {
             error: None,
             solves: 0,
             starts: 0,
+            iterations: [0; 2],
             seconds: 0.0,
         })
     }
@@ -296,6 +305,7 @@ impl PatchTrack {
         self.cur = 0;
         self.solves = 0;
         self.starts = 0;
+        self.iterations = [0; 2];
         self.seconds = 0.0;
         self.has_prev = false;
         self.jobs.clear();
@@ -388,6 +398,8 @@ impl PatchTrack {
             self.has_prev = true;
             self.cur = 1 - self.cur;
             let sol = &self.sol[self.cur];
+            self.iterations[0] += sol.iterations_normal;
+            self.iterations[1] += sol.iterations_tangential;
             let other = match params.definition {
                 WorkDefinition::Trapezoidal => WorkDefinition::Paper,
                 WorkDefinition::Paper => WorkDefinition::Trapezoidal,
@@ -574,6 +586,13 @@ impl<'a> WearLoop<'a> {
     /// Sequences started from a steady solution (zone entry, a patch coming into contact).
     pub fn starts(&self) -> usize {
         self.patches.iter().map(|p| p.starts).sum()
+    }
+
+    /// Iterations of the transient solves: normal, tangential (summed).
+    pub fn iterations(&self) -> [usize; 2] {
+        self.patches.iter().fold([0; 2], |a, p| {
+            [a[0] + p.iterations[0], a[1] + p.iterations[1]]
+        })
     }
 
     /// Wall time of the solves summed over the patches (= over the threads), s.
