@@ -13,6 +13,31 @@ use railcorr::Scenario;
 use std::hint::black_box;
 use std::time::Instant;
 
+/// CPU time of the whole process (all threads), s, from /proc/self/stat (utime + stime in
+/// clock ticks of 1/100 s); NaN where not available.
+fn process_cpu() -> f64 {
+    let Ok(stat) = std::fs::read_to_string("/proc/self/stat") else {
+        return f64::NAN;
+    };
+    // Fields after the command name (in parentheses): state is field 3, utime 14, stime 15.
+    let rest = stat.rsplit_once(')').map_or("", |r| r.1);
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let tick = |k: usize| {
+        f.get(k)
+            .and_then(|v| v.parse::<f64>().ok())
+            .unwrap_or(f64::NAN)
+    };
+    (tick(11) + tick(12)) / 100.0
+}
+
+/// CPU time of the calling thread, s, from /proc/thread-self/schedstat (ns on the CPU).
+fn thread_cpu() -> f64 {
+    std::fs::read_to_string("/proc/thread-self/schedstat")
+        .ok()
+        .and_then(|s| s.split_whitespace().next()?.parse::<f64>().ok())
+        .map_or(f64::NAN, |ns| ns * 1e-9)
+}
+
 fn main() {
     let args: Vec<f64> = std::env::args()
         .skip(1)
@@ -57,9 +82,13 @@ fn main() {
     println!("set-up {setup:.2} s; baseline {:.2} us", base * 1e6);
     for _ in 0..passages {
         let t = Instant::now();
+        let (c0, m0) = (process_cpu(), thread_cpu());
         match e.run_passage(&mut |_, _| true) {
             Ok(p) => {
                 let w = t.elapsed().as_secs_f64();
+                // CPU: this thread runs the dynamics, rayon's the solves.
+                let (cpu, main_cpu) = (process_cpu() - c0, thread_cpu() - m0);
+                let solve_cpu = cpu - main_cpu;
                 // Mean elements in contact per solve and the share of patches solved per step.
                 let g = &e.params.grid;
                 let (mut elems, mut n) = (0.0, 0usize);
@@ -81,6 +110,13 @@ fn main() {
                     p.wear_seconds,
                     1e3 * p.wear_seconds / p.solves.max(1) as f64,
                     elems / n.max(1) as f64,
+                );
+                println!(
+                    "  CPU {cpu:.1} s: dynamics (this thread) {main_cpu:.1} s, solves (rayon's threads) {solve_cpu:.1} s = {:.2} ms per solve; {:.1} / {:.1} normal / tangential iterations per solve; wall on two free cores at least max(dynamics, CPU / 2) = {:.1} s",
+                    1e3 * solve_cpu / p.solves.max(1) as f64,
+                    p.iterations[0] as f64 / p.solves.max(1) as f64,
+                    p.iterations[1] as f64 / p.solves.max(1) as f64,
+                    main_cpu.max(0.5 * cpu),
                 );
             }
             Err(err) => {
