@@ -43,8 +43,10 @@
 //! Steady`) on a grid of `(n+2) x (n+2)` elements whose inner `n x n` cover the ellipse's
 //! bounding box (one free element each side, as CONTACT's USETAB), at two resolutions `n1`,
 //! `n2 = 2 n1`, extrapolated as `F = (h1 F2 - h2 F1)/(h1 - h2)`, `h = 1/n`: steady rolling with
-//! Kalker's difference scheme is first order in the element size (the error is mostly the
-//! rigid slip of spin taken half an element upstream; docs/validation.md "Creep forces").
+//! Kalker's difference scheme is first order in the element size (docs/validation.md "Creep
+//! forces"). The solves take the spin's rigid slip at the midpoint of the step (spin offset
+//! 1/2, not the solver's default 1/6 of CONTACT: see [`SPIN_OFFSET`]); the offset is part of the
+//! table's identity (a table built with another offset is rebuilt, not reused).
 //!
 //! **Cache.** One file per table in `$RAILCORR_CACHE`, else `$XDG_CACHE_HOME/railcorr`, else
 //! `~/.cache/railcorr`: a text header saying what it is (format, program version, theory, nu,
@@ -73,6 +75,32 @@ pub const ASPECT_RANGE: (f64, f64) = (1.0 / 30.0, 30.0);
 pub const KALKER_RANGE: (f64, f64) = (0.1, 10.0);
 /// |v| at which the full-slip nodes (t = 2) are solved.
 pub const RADIAL_INFINITY: f64 = 1e6;
+
+/// Fraction of the rolling step at which the solves take the spin's rigid slip
+/// (`Settings::spin_offset`, -): the midpoint 1/2. With the solver's default 1/6 (CONTACT's
+/// discretisation, issue 9) the standard table failed its validation against direct solves
+/// (`standard_table_matches_direct_solves_at_random_points`: max |error| Fy/(mu N) 0.036 against
+/// the bound 0.03; docs/validation.md "Creep forces"), so the table keeps 1/2 until its nodes
+/// are refined. Its Richardson extrapolation removes most of the offset's effect (the
+/// extrapolated C23 of the two offsets agree to 0.1 %).
+pub const SPIN_OFFSET: f64 = 0.5;
+
+/// The identity line and file-name part of the spin offset; empty for 1/2, the offset of the
+/// tables written before it was part of the identity (their files stay valid).
+fn spin_key() -> (String, String) {
+    if SPIN_OFFSET == 0.5 {
+        (String::new(), String::new())
+    } else {
+        (
+            format!(
+                "spin offset = {SPIN_OFFSET} (bits {:016x}) (fraction of the rolling step at \
+                 which the spin's rigid slip is taken)\n",
+                SPIN_OFFSET.to_bits()
+            ),
+            format!("-spin{:016x}", SPIN_OFFSET.to_bits()),
+        )
+    }
+}
 
 /// What a table is: the material, the solver's resolution and the nodes.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -140,7 +168,7 @@ impl TableSpec {
              poisson = {} (bits {:016x})\n\
              resolution = {} {} (elements across the ellipse; Richardson, first order)\n\
              tolerance = {:e}\n\
-             nodes = ln(a/b) {na} in [ln {}, ln {}], t {nt} in [0, 2], alpha {nz} in [0, pi/2], \
+             {}nodes = ln(a/b) {na} in [ln {}, ln {}], t {nt} in [0, 2], alpha {nz} in [0, pi/2], \
              beta {ne} in [-pi/2, pi/2]; v = (xi', eta', sqrt(1 + \
              (K33/K23)^2) psi'/3) with the table's own K_ij, t = |v| or 2 - 1/|v|, full slip at \
              |v| = {:e}\n\
@@ -153,6 +181,7 @@ impl TableSpec {
             self.resolution.0,
             self.resolution.1,
             self.tolerance,
+            spin_key().0,
             ASPECT_RANGE.0,
             ASPECT_RANGE.1,
             RADIAL_INFINITY,
@@ -169,12 +198,13 @@ impl TableSpec {
     pub fn file_name(&self) -> String {
         let [na, nt, nz, ne] = self.nodes;
         format!(
-            "kalker-creep-table-v{FORMAT_VERSION}-railcorr{}-nu{:016x}-n{}-{}-{na}x{nt}x{nz}x{ne}-tol{:e}.bin",
+            "kalker-creep-table-v{FORMAT_VERSION}-railcorr{}-nu{:016x}-n{}-{}-{na}x{nt}x{nz}x{ne}-tol{:e}{}.bin",
             crate::VERSION,
             self.poisson.to_bits(),
             self.resolution.0,
             self.resolution.1,
-            self.tolerance
+            self.tolerance,
+            spin_key().1
         )
     }
 }
@@ -328,9 +358,7 @@ impl RichardsonSolver {
             tol_normal: spec.tolerance,
             tol_tangential: spec.tolerance,
             displacements: false,
-            // the table's validated figures (docs/validation.md) were built with the midpoint
-            // rigid slip; CONTACT's 1/6 (issue 9) is to be adopted with a re-validation
-            spin_offset: 0.5,
+            spin_offset: SPIN_OFFSET,
             ..Settings::default()
         };
         let mut levels = Vec::with_capacity(2);

@@ -149,6 +149,27 @@ impl Kernel {
         &self.values[start..start + self.nx]
     }
 
+    /// The same kernel on a window of `wx x wy` elements (`wx <= nx`, `wy <= ny`): its values
+    /// at the offsets within +-(wx - 1, wy - 1), those of the products between sources and
+    /// targets inside one such window (the matrix is block Toeplitz: every window alike).
+    pub fn window(&self, wx: usize, wy: usize) -> Kernel {
+        assert!(wx >= 1 && wy >= 1 && wx <= self.nx && wy <= self.ny);
+        let kw = 2 * wx - 1;
+        let kh = 2 * wy - 1;
+        let mut values = vec![0.0; kw * kh];
+        for dj in 0..kh {
+            // offset dj - (wy - 1) is row dj + ny - wy of self, column di + nx - wx
+            let start = (dj + self.ny - wy) * self.kw + self.nx - wx;
+            values[dj * kw..(dj + 1) * kw].copy_from_slice(&self.values[start..start + kw]);
+        }
+        Kernel {
+            nx: wx,
+            ny: wy,
+            kw,
+            values,
+        }
+    }
+
     /// `out += a * self - b * other` element-wise (combined kernels, e.g. steady rolling).
     pub fn combined(&self, other: &Kernel, b: f64) -> Kernel {
         let mut k = self.clone();
@@ -288,13 +309,24 @@ impl Convolver {
             .process_with_scratch(&mut self.buf[..ny * px], &mut self.scratch);
     }
 
-    /// Puts `re + i im` (each (ny, nx) row-major) into the data rows of `buf`, zero-padded.
-    fn load(&mut self, re: &[f64], im: Option<&[f64]>) {
+    /// Puts `re + i im` into the data rows of `buf`, zero-padded: element (i, j) of the
+    /// convolver's (nx, ny) grid is `re[off + j stride + i]` (a window of a wider grid).
+    fn load(&mut self, re: &[f64], im: Option<&[f64]>, stride: usize, off: usize) {
         let (nx, ny, px) = (self.nx, self.ny, self.px);
         for j in 0..ny {
             let row = &mut self.buf[j * px..(j + 1) * px];
-            for i in 0..nx {
-                row[i] = Complex64::new(re[j * nx + i], im.map_or(0.0, |v| v[j * nx + i]));
+            let o = off + j * stride;
+            match im {
+                Some(v) => {
+                    for i in 0..nx {
+                        row[i] = Complex64::new(re[o + i], v[o + i]);
+                    }
+                }
+                None => {
+                    for i in 0..nx {
+                        row[i] = Complex64::new(re[o + i], 0.0);
+                    }
+                }
             }
             row[nx..]
                 .iter_mut()
@@ -304,18 +336,111 @@ impl Convolver {
 
     /// `out = A v` (both (ny, nx) row-major), by FFT.
     pub fn apply(&mut self, v: &[f64], out: &mut [f64]) {
+        let nx = self.nx;
+        self.apply_window(v, out, nx, 0);
+    }
+
+    /// As [`Convolver::apply`] on a window of a wider grid: element (i, j) of this
+    /// convolver's grid is index `off + j stride + i` of `v` and `out` (only the window's
+    /// elements are read and written).
+    pub fn apply_window(&mut self, v: &[f64], out: &mut [f64], stride: usize, off: usize) {
         let (nx, ny, px) = (self.nx, self.ny, self.px);
-        self.load(v, None);
+        self.load(v, None, stride, off);
         self.forward_data();
         for (b, s) in self.buf_t.iter_mut().zip(&self.spectrum) {
             *b *= s;
         }
         self.inverse_data();
         for j in 0..ny {
+            let o = off + j * stride;
             for i in 0..nx {
-                out[j * nx + i] = self.buf[j * px + i].re;
+                out[o + i] = self.buf[j * px + i].re;
             }
         }
+    }
+
+    /// Points of the padded grid (the FFT's size).
+    pub fn points(&self) -> usize {
+        self.px * self.py
+    }
+}
+
+/// The window of a windowed FFT product ([`WindowedPair`], [`WindowedConv`]): the bounding
+/// box of a set of elements, widened to the largest box with the same 7-smooth FFT sizes
+/// (`>= 2 w - 1`, the linear convolution on the box), so that few sizes occur.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Window {
+    /// Size (wx, wy) and first (column, row).
+    w: (usize, usize),
+    at: (usize, usize),
+}
+
+impl Window {
+    fn bounding(c: &RowSpans, nx: usize, ny: usize) -> Window {
+        let (mut i0, mut i1, mut j0, mut j1) = (nx, 0, ny, 0);
+        for j in 0..ny {
+            if c.lo[j] <= c.hi[j] {
+                i0 = i0.min(c.lo[j]);
+                i1 = i1.max(c.hi[j]);
+                j0 = j0.min(j);
+                j1 = j1.max(j);
+            }
+        }
+        if i0 > i1 {
+            (i0, i1, j0, j1) = (0, 0, 0, 0);
+        }
+        let widen = |w: usize, n: usize| fast_size(2 * w - 1).div_ceil(2).min(n);
+        let (wx, wy) = (widen(i1 - i0 + 1, nx), widen(j1 - j0 + 1, ny));
+        Window {
+            w: (wx, wy),
+            at: (i0.min(nx - wx), j0.min(ny - wy)),
+        }
+    }
+}
+
+/// Products `u = A v` of one kernel between sources and targets inside the bounding box of a
+/// set of elements, by the FFT of the box only (see [`WindowedPair`]; the normal problem's
+/// products, issue 9).
+pub struct WindowedConv {
+    k: Kernel,
+    cache: Vec<((usize, usize), Convolver)>,
+    win: Window,
+}
+
+impl WindowedConv {
+    pub fn new(k: Kernel) -> Self {
+        let w = (k.nx, k.ny);
+        WindowedConv {
+            k,
+            cache: Vec::new(),
+            win: Window { w, at: (0, 0) },
+        }
+    }
+
+    /// Sets the window to the bounding box of the spans `c`; returns the points of its FFT.
+    pub fn set_window(&mut self, c: &RowSpans) -> usize {
+        self.win = Window::bounding(c, self.k.nx, self.k.ny);
+        let w = self.win.w;
+        if let Some((_, conv)) = self.cache.iter().find(|(s, _)| *s == w) {
+            return conv.points();
+        }
+        let conv = Convolver::fast(&self.k.window(w.0, w.1));
+        let np = conv.points();
+        self.cache.push((w, conv));
+        np
+    }
+
+    /// `out = A v` on the window (v taken as zero outside it; out outside it not written).
+    pub fn apply(&mut self, v: &[f64], out: &mut [f64]) {
+        let nx = self.k.nx;
+        let Window { w, at } = self.win;
+        let conv = &mut self
+            .cache
+            .iter_mut()
+            .find(|(s, _)| *s == w)
+            .expect("set_window builds it")
+            .1;
+        conv.apply_window(v, out, nx, at.1 * nx + at.0);
     }
 }
 
@@ -357,9 +482,25 @@ impl PairConvolver {
 
     /// `(ux, uy) = A (px, py)` (all (ny, nx) row-major).
     pub fn apply(&mut self, vx: &[f64], vy: &[f64], ux: &mut [f64], uy: &mut [f64]) {
+        let nx = self.c.nx;
+        self.apply_window(vx, vy, ux, uy, nx, 0);
+    }
+
+    /// As [`PairConvolver::apply`] on a window of a wider grid: element (i, j) of this
+    /// convolver's grid is index `off + j stride + i` of the four arrays (only the window's
+    /// elements are read and written).
+    pub fn apply_window(
+        &mut self,
+        vx: &[f64],
+        vy: &[f64],
+        ux: &mut [f64],
+        uy: &mut [f64],
+        stride: usize,
+        off: usize,
+    ) {
         let c = &mut self.c;
         let (nx, ny, px) = (c.nx, c.ny, c.px);
-        c.load(vx, Some(vy));
+        c.load(vx, Some(vy), stride, off);
         c.forward_data();
         // per pair (k, -k): Px(k) = (Z(k) + conj Z(-k))/2, Py(k) = (Z(k) - conj Z(-k))/(2i),
         // and at -k their conjugates (px, py real); both outputs from the two inputs, in place
@@ -386,12 +527,82 @@ impl PairConvolver {
         }
         c.inverse_data();
         for j in 0..ny {
+            let o = off + j * stride;
             for i in 0..nx {
                 let w = c.buf[j * px + i];
-                ux[j * nx + i] = w.re;
-                uy[j * nx + i] = w.im;
+                ux[o + i] = w.re;
+                uy[o + i] = w.im;
             }
         }
+    }
+
+    /// Points of the padded grid (the FFT's size).
+    pub fn points(&self) -> usize {
+        self.c.px * self.c.py
+    }
+}
+
+/// Tangential pair products between sources and targets inside the bounding box of a set of
+/// elements (the contact area), by one complex FFT pair of the box padded to the next 7-smooth
+/// sizes >= 2 w - 1 instead of the whole grid's: the same linear convolution (exact for
+/// sources and targets in the box, the block-Toeplitz matrix being the same on every window),
+/// on about half the points when the contact covers a third of the potential area (issue 9).
+/// The box is widened to the largest one with the same FFT sizes, so that few sizes occur; the
+/// convolvers (spectra of the three kernels' windows) are built once per size and kept.
+pub struct WindowedPair {
+    k: [Kernel; 3],
+    /// One convolver per window size (wx, wy).
+    cache: Vec<((usize, usize), PairConvolver)>,
+    win: Window,
+}
+
+impl WindowedPair {
+    pub fn new(k: [Kernel; 3]) -> Self {
+        let w = (k[0].nx, k[0].ny);
+        WindowedPair {
+            k,
+            cache: Vec::new(),
+            win: Window { w, at: (0, 0) },
+        }
+    }
+
+    /// Sets the window to the bounding box of the spans `c` (widened, see the type); returns
+    /// the number of points of its FFT.
+    pub fn set_window(&mut self, c: &RowSpans) -> usize {
+        self.win = Window::bounding(c, self.k[0].nx, self.k[0].ny);
+        let (wx, wy) = self.win.w;
+        if !self.cache.iter().any(|(s, _)| *s == (wx, wy)) {
+            let k = &self.k;
+            let conv = PairConvolver::new(
+                &k[0].window(wx, wy),
+                &k[1].window(wx, wy),
+                &k[2].window(wx, wy),
+            );
+            self.cache.push(((wx, wy), conv));
+        }
+        self.convolver_points()
+    }
+
+    fn convolver_points(&self) -> usize {
+        self.cache
+            .iter()
+            .find(|(s, _)| *s == self.win.w)
+            .map_or(0, |(_, c)| c.points())
+    }
+
+    /// `(ux, uy) = A (vx, vy)` on the window (v taken as zero outside it; u outside it is
+    /// not written).
+    pub fn apply(&mut self, vx: &[f64], vy: &[f64], ux: &mut [f64], uy: &mut [f64]) {
+        let nx = self.k[0].nx;
+        let Window { w, at } = self.win;
+        let off = at.1 * nx + at.0;
+        let conv = &mut self
+            .cache
+            .iter_mut()
+            .find(|(s, _)| *s == w)
+            .expect("set_window builds it")
+            .1;
+        conv.apply_window(vx, vy, ux, uy, nx, off);
     }
 }
 

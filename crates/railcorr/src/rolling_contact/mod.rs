@@ -732,7 +732,7 @@ impl ContactSolver {
             TangentialOperator::new(
                 [k0.c11.clone(), k0.c12.clone(), k0.c22.clone()],
                 [&kb.c11, &kb.c12, &kb.c22],
-                fft_cost(&grid),
+                FFT_COST_PER_POINT_LOG,
             )
         });
         Ok(ContactSolver {
@@ -748,7 +748,7 @@ impl ContactSolver {
                     material.coupling,
                     0.0,
                 );
-                NormalPcg::new(&k33, &big, fft_cost(&grid))
+                NormalPcg::new(&k33, &big, FFT_COST_PER_POINT_LOG)
             }),
             op33: InfluenceOperator::new(k33, if cg_path { 0 } else { settings.fft_threshold }),
             pair0,

@@ -11,6 +11,7 @@
 
 use super::influence::{
     add_direct, apply_spans, approximate_inverse, Convolver, InfluenceOperator, Kernel, RowSpans,
+    WindowedConv,
 };
 
 /// Work arrays of the normal solver, owned by the contact solver (no allocation per solve).
@@ -298,10 +299,16 @@ fn initial_guess(
 pub struct NormalPcg {
     a: Kernel,
     m: Kernel,
+    /// Whole-grid FFT product (the final displacements).
     fa: Convolver,
-    fm: Convolver,
-    /// Whole-grid FFT product cost in units of one multiply-add of the direct product.
+    /// FFT products of A and M on the bounding box of the targets (issue 9).
+    wa: WindowedConv,
+    wm: WindowedConv,
+    /// FFT product cost per point and log2(points) in multiply-adds of the direct product.
+    fft_cost_per_point_log: f64,
+    /// Whole-grid and present-window FFT product costs (multiply-adds of the direct product).
     fft_cost: f64,
+    win_cost: f64,
     c: RowSpans,
     t: RowSpans,
     /// The whole grid (the final product).
@@ -320,15 +327,28 @@ pub struct NormalPcg {
 impl NormalPcg {
     /// Prepares the preconditioner for the kernel A33 `a` (once per grid and material) from
     /// `a_big`, the same kernel on the grid one element larger each way (see
-    /// [`approximate_inverse`]); `fft_cost` is the cost of one whole-grid FFT product in
-    /// direct multiply-adds.
-    pub fn new(a: &Kernel, a_big: &Kernel, fft_cost: f64) -> Self {
+    /// [`approximate_inverse`]); `fft_cost_per_point_log` is the cost of an FFT product per
+    /// point and log2(points) of its padded grid, in direct multiply-adds (0: always FFT,
+    /// infinity: always direct).
+    pub fn new(a: &Kernel, a_big: &Kernel, fft_cost_per_point_log: f64) -> Self {
         let n = a.nx * a.ny;
         let m = approximate_inverse(&[a_big]).pop().expect("one kernel");
+        let fa = Convolver::fast(a);
+        let cost = |np: usize| {
+            let np = np as f64;
+            if fft_cost_per_point_log == 0.0 {
+                0.0
+            } else {
+                fft_cost_per_point_log * np * np.max(2.0).log2()
+            }
+        };
         NormalPcg {
-            fa: Convolver::fast(a),
-            fm: Convolver::fast(&m),
-            fft_cost,
+            fft_cost: cost(fa.points()),
+            win_cost: 0.0,
+            fa,
+            wa: WindowedConv::new(a.clone()),
+            wm: WindowedConv::new(m.clone()),
+            fft_cost_per_point_log,
             c: RowSpans::new(a.ny),
             t: RowSpans::new(a.ny),
             all: {
@@ -355,13 +375,27 @@ impl NormalPcg {
     fn product(&mut self, precond: bool, v: &[f64], out: &mut [f64], tgt_is_c: bool) {
         let tgt = if tgt_is_c { &self.c } else { &self.t };
         let direct = self.c.covered() as f64 * tgt.covered() as f64;
-        if direct <= self.fft_cost {
+        if direct <= self.win_cost {
             let k = if precond { &self.m } else { &self.a };
             apply_spans(k, v, out, &self.c, tgt);
         } else {
-            let conv = if precond { &mut self.fm } else { &mut self.fa };
+            // the window (the targets' bounding box) holds the sources C (within T) and the
+            // targets
+            let conv = if precond { &mut self.wm } else { &mut self.wa };
             conv.apply(v, out);
         }
+    }
+
+    /// The FFT window of the products: the bounding box of the targets T (C lies within).
+    fn set_window(&mut self) {
+        let np = self.wa.set_window(&self.t);
+        self.wm.set_window(&self.t);
+        let np = np as f64;
+        self.win_cost = if self.fft_cost_per_point_log == 0.0 {
+            0.0
+        } else {
+            self.fft_cost_per_point_log * np * np.max(2.0).log2()
+        };
     }
 
     /// Solves like [`solve_normal`] (same arguments and outcome).
@@ -396,6 +430,7 @@ impl NormalPcg {
         self.c.set(nx, |k| member[k]);
         self.t.lo.copy_from_slice(&self.c.lo);
         self.t.hi.copy_from_slice(&self.c.hi);
+        self.set_window();
         let mut refresh = true;
         let mut approach = q_fixed.unwrap_or(0.0);
         let mut residual = f64::INFINITY;
@@ -435,6 +470,7 @@ impl NormalPcg {
                 }
             }
             if widened {
+                self.set_window();
                 let mut ptmp = std::mem::take(&mut self.p_old);
                 ptmp.copy_from_slice(p);
                 self.product(false, &ptmp, u, false);

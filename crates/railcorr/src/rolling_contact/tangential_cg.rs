@@ -22,19 +22,22 @@
 //! partition no longer changes (the measure of the Gauss–Seidel solver). This is our scheme,
 //! not a copy of CONTACT's (whose TangCG source we did not follow).
 
-use super::influence::{apply_pair_spans, approximate_inverse, Kernel, PairConvolver, RowSpans};
+use super::influence::{apply_pair_spans, approximate_inverse, Kernel, RowSpans, WindowedPair};
 use super::tangential::{TangentialOutcome, OUTSIDE, SLIP, STICK};
 
 /// The products of the CG solver: `A(0)` and its FFT-based approximate inverse `M`
 /// ([`approximate_inverse`], Vollebregt 2014, here of the 2 x 2 symbol), each restricted to the
-/// rows of the contact area (direct) or over the whole grid (one complex FFT pair,
-/// [`PairConvolver`]), whichever costs less.
+/// rows of the contact area (direct) or over the contact area's bounding box (one complex FFT
+/// pair, [`WindowedPair`]), whichever costs less.
 pub struct TangentialOperator {
     a: [Kernel; 3],
     m: [Kernel; 3],
-    fa: PairConvolver,
-    fm: PairConvolver,
-    /// Whole-grid FFT product cost in multiply-adds of the direct product (per kernel).
+    fa: WindowedPair,
+    fm: WindowedPair,
+    /// Cost of an FFT product per point and log2(points), in multiply-adds of the direct
+    /// product (per kernel).
+    fft_cost_per_point_log: f64,
+    /// The FFT product's cost on the present window.
     fft_cost: f64,
     c: RowSpans,
     /// Diagonal (A11(0), A22(0)) (m/Pa).
@@ -43,8 +46,8 @@ pub struct TangentialOperator {
 
 impl TangentialOperator {
     /// `a`: (A11, A12, A22) at zero offset; `a_big`: the same on the grid one element larger
-    /// each way (for the preconditioner).
-    pub fn new(a: [Kernel; 3], a_big: [&Kernel; 3], fft_cost: f64) -> Self {
+    /// each way (for the preconditioner); `fft_cost_per_point_log`: see the field.
+    pub fn new(a: [Kernel; 3], a_big: [&Kernel; 3], fft_cost_per_point_log: f64) -> Self {
         let mut m = approximate_inverse(&a_big).into_iter();
         let m = [
             m.next().expect("three"),
@@ -54,9 +57,10 @@ impl TangentialOperator {
         let d = [a[0].at(0, 0, 0, 0), a[2].at(0, 0, 0, 0)];
         TangentialOperator {
             c: RowSpans::new(a[0].ny),
-            fa: PairConvolver::new(&a[0], &a[1], &a[2]),
-            fm: PairConvolver::new(&m[0], &m[1], &m[2]),
-            fft_cost,
+            fa: WindowedPair::new(a.clone()),
+            fm: WindowedPair::new(m.clone()),
+            fft_cost_per_point_log,
+            fft_cost: 0.0,
             a,
             m,
             d,
@@ -67,6 +71,10 @@ impl TangentialOperator {
     pub fn set_area(&mut self, pn: &[f64]) {
         let nx = self.a[0].nx;
         self.c.set(nx, |k| pn[k] > 0.0);
+        let np = self.fa.set_window(&self.c);
+        self.fm.set_window(&self.c);
+        let np = np as f64;
+        self.fft_cost = self.fft_cost_per_point_log * np * np.max(2.0).log2();
     }
 
     fn product(&mut self, precond: bool, vx: &[f64], vy: &[f64], ux: &mut [f64], uy: &mut [f64]) {
