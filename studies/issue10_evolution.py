@@ -43,6 +43,9 @@ from railcorr.scenario import Scenario
 BAND = 0.2
 """Share of the wheel's largest constant wear (across the head) that marks its running band."""
 
+CLOSE = 0.15
+"""The paper's window of Figs. 18-20: the first 150 mm of the wear zone (m)."""
+
 PAPER_RATIO = 1.0 / 6.0
 """Fig. 20: normal-load amplitude of wheel 1 after 30 passages over the first's."""
 
@@ -97,8 +100,14 @@ def main() -> None:
 
 
 def report(run: Path, growth: bool) -> None:
-    ds = worn(load(run))
+    ds = load(run)
     sc = json.loads(ds.attrs["scenario"])
+    z0, z1 = float(ds.attrs["wear_zone_start"]), float(ds.attrs["wear_zone_end"])
+    # the surface grid runs ~10 mm past the zone's ends, where the wear tapers off over a patch
+    # length: keep the fully worn interior (one potential-area length in from each end)
+    trim = sc["contact"]["grid_nx"] * sc["contact"]["grid_dx"]
+    ds = worn(ds)
+    ds = ds.sel(x=(ds["x"] >= z0 + trim) & (ds["x"] <= z1 - trim))
     n = int(ds.attrs.get("passages_per_step", sc["wear"]["passages_per_step"]))
     lam = float(sc["corrugation"]["wavelength"])
     passages = [int(p) for p in ds["passage"].values]
@@ -179,20 +188,32 @@ def report(run: Path, growth: bool) -> None:
 
     # normal load of wheel 1 along the zone (Fig. 20)
     zx = np.asarray(ds["zone_x"], dtype=float)
-    print("-- normal load of wheel 1 along the wear zone (Fig. 20):")
+    print(
+        "-- normal load of wheel 1 along the wear zone (Fig. 20): p-t and 30 mm harmonic over the "
+        f"first {CLOSE * 1e3:.0f} mm (the paper's window) and over the interior (0.3 m in from "
+        "each end):"
+    )
     nl = ds["zone_normal_load"].sel(wheel=1)
+    windows = {
+        "first": (zx >= z0) & (zx <= z0 + CLOSE),
+        "interior": (zx >= z0 + 0.3) & (zx <= z1 - 0.3),
+    }
     amp = {}
     for q in passages:
         v = np.asarray(nl.sel(passage=q), dtype=float)
-        m = np.isfinite(v) & (v > 0)
-        h = abs(harmonic(v[m], zx[m], lam))
-        amp[q] = (float(v[m].max() - v[m].min()), h)
+        for name, win in windows.items():
+            m = win & np.isfinite(v) & (v > 0)
+            amp[q, name] = (float(v[m].max() - v[m].min()), abs(harmonic(v[m], zx[m], lam)))
     p0 = passages[0]
     for q in sorted({p0, *(p for p in (10, 20, 30) if p in passages), passages[-1]}):
-        print(
-            f"   passage {q:>3}: p-t {amp[q][0] / 1e3:7.3f} kN ({amp[q][0] / amp[p0][0]:.3f} of "
-            f"passage 1), 30mm harmonic {amp[q][1] / 1e3:7.3f} kN ({amp[q][1] / amp[p0][1]:.3f})"
-        )
+        parts = []
+        for name in windows:
+            a, a0 = amp[q, name], amp[p0, name]
+            parts.append(
+                f"{name}: p-t {a[0] / 1e3:6.3f} kN ({a[0] / a0[0]:.3f}), harm {a[1] / 1e3:6.3f} kN "
+                f"({a[1] / a0[1]:.3f})"
+            )
+        print(f"   passage {q:>3}: " + "; ".join(parts))
     # spectra (Fig. 21)
     print("-- linear spectrum of wheel 1's normal load in the zone (Fig. 21):")
     bands = {"f_A": (20.0, 80.0), "f_B": (500.0, 1000.0), "f_C": (1200.0, 1800.0)}
@@ -205,6 +226,9 @@ def report(run: Path, growth: bool) -> None:
             mm = (f >= lo) & (f <= hi)
             j = int(np.argmax(sp[mm]))
             parts.append(f"{name} {f[mm][j]:.0f} Hz {sp[mm][j] / 1e3:.3f} kN")
+        f2 = 2 * float(sc["operation"]["speed"]) / lam
+        j2 = int(np.argmin(np.abs(f - f2)))
+        parts.append(f"at 2 v/lambda = {f2:.0f} Hz {sp[j2] / 1e3:.3f} kN")
         print(f"   passage {q:>3}: " + "; ".join(parts))
     # sleeper pitch (Fig. 22)
     print(
