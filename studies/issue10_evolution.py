@@ -274,6 +274,18 @@ def report(run: Path, growth: bool) -> None:
             )
         else:
             print("   the wear deepens the 30 mm wave: no n flattens it")
+        # the same from the load itself (Fig. 20's criterion): the interior 30 mm harmonic of
+        # wheel 1's load, its mean rate per real passage over the passages run
+        if len(passages) > 1:
+            a0, a1 = amp[p0, "interior"][1], amp[passages[-1], "interior"][1]
+            rate = math.log(a1 / a0) / ((len(passages) - 1) * n)
+            print(
+                f"-- wheel 1's load harmonic (interior), passages {p0}-{passages[-1]}: "
+                f"x{a1 / a0:.4f}, {rate:+.4e} per real passage (log)"
+            )
+            if rate < 0:
+                total = math.log(PAPER_RATIO) / rate
+                print(f"   1/6 after {total:.0f} real passages: n = {total / 30:.0f} for 30 steps")
 
 
 if __name__ == "__main__":
