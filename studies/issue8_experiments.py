@@ -30,7 +30,7 @@ import railcorr
 from railcorr import contact
 from railcorr import passage as P
 
-STRETCH = {"start": 96.0, "end": 104.4}
+STRETCH = {"start": 96.0, "end": 104.4, "wear": False}  # the dynamics only
 PAIRS = ("jin2006", "jin2006-chn")
 
 
@@ -134,7 +134,7 @@ def pads(full: bool = True):
     ):
         sc = base.replace(**change) if change else base
         t0 = time.time()
-        ds = railcorr.run(sc) if full else railcorr.run(sc, **STRETCH)
+        ds = railcorr.run(sc, wear=False) if full else railcorr.run(sc, **STRETCH)
         k = sc["pad"]["stiffness_vertical"]
         c = sc["pad"]["damping_vertical"]
         tab = P.acceleration_table(ds)
@@ -165,8 +165,8 @@ def _wheel_window(ds, w, x0, before=0.3, after=1.2):
 
 def dents():
     """Dent response spectra and transfers, tangent and circle, three lengths."""
-    places = {"tangent": (4.0, {"start": 1.5, "end": 8.0}),
-              "circle": (100.0, {"start": 96.0, "end": 104.4})}
+    places = {"tangent": (4.0, {"start": 1.5, "end": 8.0, "wear": False}),
+              "circle": (100.0, {"start": 96.0, "end": 104.4, "wear": False})}
     base = railcorr.load_scenario("jin2006-dent")
     v = float(base["operation"]["speed"])
     for place, (x_dent, span) in places.items():

@@ -20,7 +20,7 @@ import numpy as np
 import railcorr
 from railcorr import passage as P
 
-STRETCH = {"start": 96.0, "end": 104.4}
+STRETCH = {"start": 96.0, "end": 104.4, "wear": False}  # the dynamics only
 
 
 def emit(tag, **kv):
@@ -54,7 +54,7 @@ def curving(ds):
 
 def full():
     t0 = time.time()
-    ds = railcorr.run("jin2006")
+    ds = railcorr.run("jin2006", wear=False)
     f, a = P.linear_spectrum(ds, 1)
     emit(
         "full_0.01mm",

@@ -58,7 +58,7 @@ def test_steady_curving_in_the_circle_beside_the_paper():
     # of its LM / CHN60 and the contact at each patch (issue 7) the leading wheelset runs 19 %
     # further out and yaws 35 % more (docs/validation.md "Passage": what moved them).
     sc = _short_curve()
-    ds = railcorr.run(sc, table=(12e-3, 121, 20e-3, 9))
+    ds = railcorr.run(sc, table=(12e-3, 121, 20e-3, 9), wear=False)
     st = railcorr.passage.steady_curving(ds, length=15.0)
     y1, y2 = st["lateral_shift_mm"]
     p1, p2 = st["yaw_deg"]
@@ -359,7 +359,7 @@ def test_a_run_started_in_the_curve_starts_in_steady_curving():
     # trailing (and leading) wheelset's shift over the first 4 m equals the full passage's there
     # within 0.1 mm.
     sc = _short_curve().replace(operation={"speed": 60.0 / 3.6})
-    full = railcorr.run(sc, table=(12e-3, 121, 20e-3, 9))
+    full = railcorr.run(sc, table=(12e-3, 121, 20e-3, 9), wear=False)
     part = railcorr.run(sc, start=60.0, end=64.0, table=(12e-3, 121, 20e-3, 9))
     assert "quasi-static equilibrium" in part.attrs["start_state"]
     m = (full["distance"] >= 60.0) & (full["distance"] <= 64.0)

@@ -95,6 +95,14 @@ def run(
         float | None,
         typer.Option(help="Bogie distance along the track where the run stops (m)."),
     ] = None,
+    no_wear: Annotated[
+        bool,
+        typer.Option(
+            "--no-wear",
+            help="A single passage without its wear (the dynamics only, faster); by default a "
+            "passage that crosses the wear zone also computes the wear there.",
+        ),
+    ] = False,
 ) -> None:
     """Run the passages of a scenario; write OUT/results.nc, figures, OUT/report.html and print
     a summary (beside the paper's values where the case is the paper's). Ctrl-C or SIGTERM
@@ -102,7 +110,16 @@ def run(
     continues."""
     from railcorr.commands.run import run_command
 
-    run_command(scenario, out, passages, resume, console, start=start, end=end)
+    run_command(
+        scenario,
+        out,
+        passages,
+        resume,
+        console,
+        start=start,
+        end=end,
+        wear=False if no_wear else None,
+    )
 
 
 @app.command()

@@ -52,13 +52,15 @@ class Engine:
         start: float | None = None,
         end: float | None = None,
         table: tuple[float, int, float, int] | None = None,
+        shift_lead: float | None = None,
     ) -> Engine:
         t = (
             None
             if table is None
             else (float(table[0]), int(table[1]), float(table[2]), int(table[3]))
         )
-        return cls(_engine_class()(scenario.to_json(), start=start, end=end, table=t))
+        kw = {} if shift_lead is None else {"shift_lead": float(shift_lead)}
+        return cls(_engine_class()(scenario.to_json(), start=start, end=end, table=t, **kw))
 
     @classmethod
     def restore(
@@ -264,6 +266,23 @@ PER_PASSAGE = (
 )
 """The variables an evolution keeps of every passage (the full histories of each passage stay in
 its own file, ``passages/passage-NNNN.nc``)."""
+
+
+def add_wear_of_single_passage(ds: xr.Dataset, r: dict) -> xr.Dataset:
+    """Adds the wear of a single passage (``railcorr.run``: the engine's dict `r` of the one
+    passage) to its Dataset as an evolution file holds it: the variables of ``PER_PASSAGE``
+    (the normal load aside: it stays the passage's history (time, wheel)) with a leading
+    ``passage`` dimension of length 1, ``rail_initial_depth`` (rail, x, y) when the engine gives
+    it, the coordinates and attributes of ``add_wear``."""
+    add_wear(ds, r)
+    k = int(r["passage"])
+    for v in PER_PASSAGE:
+        if v in ds and v != "normal_load":
+            attrs = dict(ds[v].attrs)
+            ds[v] = ds[v].expand_dims("passage").assign_attrs(attrs)
+    ds.coords["passage"] = ("passage", [k], {"long_name": "passage number, 1-based"})
+    return ds
+
 
 ENCODING = {"zlib": True, "complevel": 4, "shuffle": True}
 """Compression of the large (passage, ..., x, y) arrays in results.nc (lossless)."""
@@ -502,6 +521,7 @@ def zone_load_amplitude(ds: xr.Dataset) -> xr.DataArray:
 __all__ = [
     "Engine",
     "add_wear",
+    "add_wear_of_single_passage",
     "evolution_dataset",
     "evolve",
     "max_depth_along_rail",

@@ -64,9 +64,17 @@ rate, modes kept, receptance grid), which change how finely, not what, is comput
 
 _NUMERICAL = ("numerics", "track_model", "receptance")
 
+_CONTACT_GRID = ("contact.grid_nx", "contact.grid_ny", "contact.grid_dx", "contact.grid_dy")
+"""The potential contact area of the wear zone's rolling contact (Section 2.2.1): numerics of
+the wear (how finely the patch is solved), not read by the dynamics."""
+
 
 def _differing(data: dict[str, Any], sections) -> list[str]:
-    return [k for k, _, _ in differences(data, "jin2006") if k.split(".")[0] in sections]
+    return [
+        k
+        for k, _, _ in differences(data, "jin2006")
+        if k.split(".")[0] in sections and k not in _CONTACT_GRID
+    ]
 
 
 def curving_case(data: Scenario | dict) -> list[str]:
@@ -80,7 +88,11 @@ def table3_depth(data: Scenario | dict) -> float | None:
     paper's vehicle, track, curve, speed and contact, its cosine corrugation of 30 mm at one of
     the depths 0.002, 0.01, 0.05 mm, no dent, no random roughness, the paper's wear zone."""
     d = _as_dict(data)
-    relevant = [k for k, _, _ in differences(d, "jin2006") if k.split(".")[0] not in _NUMERICAL]
+    relevant = [
+        k
+        for k, _, _ in differences(d, "jin2006")
+        if k.split(".")[0] not in _NUMERICAL and k not in _CONTACT_GRID
+    ]
     allowed = {"corrugation.depth", "wear.passages", "wear.coefficient", "wear.density"}
     if any(k not in allowed for k in relevant):
         return None
@@ -89,6 +101,27 @@ def table3_depth(data: Scenario | dict) -> float | None:
         if abs(row - depth) <= 1e-9 * row:
             return row
     return None
+
+
+STICK_SHARE_TEXT = (
+    "no stick area in the contacts of wheels 1 and 2, the leading wheelset in full slip; "
+    "wheel 3's stick area about one third of its contact area (Section 3.1, Figs. 14, 15)"
+)
+"""Section 3.1 (0.01 mm corrugation): "the stick area vanishes in the contact patch of wheel 1
+and the high rail. The same situation occurs in the contact patch of the low rail and wheel 2
+... the contact area of the high rail and wheel 3 includes a stick area, which is about
+one-third of the whole contact area"."""
+
+LEADING_TO_TRAILING_WAVE = 2.0
+"""Section 3.1 (Fig. 16, 0.01 mm corrugation): "The maximum wave-depth caused by the leading
+wheelset is as about two times that caused by the trailing wheelset"."""
+
+
+def wear_case(data: Scenario | dict) -> bool:
+    """True if the case is that of the paper's wear figures of one passage (Section 3.1, Figs.
+    14-16): the Table-3 case with the 0.01 mm corrugation (``table3_depth``)."""
+    d = table3_depth(data)
+    return d is not None and abs(d - 0.01e-3) <= 1e-9 * d
 
 
 EVOLUTION_LOAD_RATIO = 1.0 / 6.0
@@ -104,7 +137,7 @@ def evolution_case(data: Scenario | dict) -> bool:
     relevant = [
         k
         for k, _, _ in differences(d, "jin2006-evolution")
-        if k.split(".")[0] not in _NUMERICAL and k != "wear.passages"
+        if k.split(".")[0] not in _NUMERICAL and k != "wear.passages" and k not in _CONTACT_GRID
     ]
     return not relevant
 
@@ -117,11 +150,14 @@ __all__ = [
     "EVOLUTION_LOAD_RATIO",
     "F_A",
     "F_B",
+    "LEADING_TO_TRAILING_WAVE",
     "PAPER_SIGNS",
     "STEADY_CURVING",
+    "STICK_SHARE_TEXT",
     "TABLE3",
     "TABLE3_COLUMNS",
     "curving_case",
     "evolution_case",
     "table3_depth",
+    "wear_case",
 ]

@@ -22,7 +22,6 @@ G = 9.81
 """Gravity used to express accelerations in g, as in the paper's Table 3 (m/s^2)."""
 
 
-
 def outputs() -> list[dict]:
     """The passage's recorded histories as the engine declares them (name, unit, dims after
     ``time``, description), in row order: the one declaration the Dataset, the docs and the
@@ -39,8 +38,10 @@ def run(
     table: tuple[float, int, float, int] | None = None,
     progress=None,
     progress_every: int | None = None,
+    wear: bool = True,
 ) -> xr.Dataset:
-    """Runs one passage and returns its time histories.
+    """Runs one passage and returns its time histories and, when every wheel crosses the whole
+    wear zone, the wear of this passage there.
 
     ``start``/``end``: bogie distance along the track (m) where the run starts and stops
     (default: trailing wheelset at 0, leading wheelset at the end of the curve); a run starts
@@ -51,19 +52,106 @@ def run(
     ``progress(fraction, s_bogie)`` is called every ``progress_every`` steps; returning False
     stops the run early (the Dataset then has ``attrs['interrupted'] = 1``). Options left None
     take the engine's defaults.
+
+    ``wear`` (default True): a run in which every wheel crosses the whole wear zone also solves
+    the transient rolling contact there and gives the wear of this passage (paper Section 3.1,
+    Figs. 14-17): the wear engine (``railcorr.evolution.Engine``) runs the one passage over the
+    whole run; the variables are those of an evolution file with a ``passage`` dimension of
+    length 1 (``railcorr.evolution.add_wear_of_single_passage``). The time histories are
+    bitwise those of a run without wear (the wear of a passage changes the rail only for later
+    passages). ``attrs['wear']`` is 1 when the wear was computed, and ``attrs['wear_note']``
+    says why not otherwise (``wear=False``, a run that does not cross the zone, a stopped run).
     """
     sc = load_scenario(scenario)
-    r = _core.run_passage(
-        sc.to_json(),
-        start=start,
-        end=end,
-        shift_lead=shift_lead,
-        table=None if table is None else (float(table[0]), int(table[1]), float(table[2]),
-                                          int(table[3])),
-        progress=progress,
-        progress_every=progress_every,
+    tab = (
+        None if table is None else (float(table[0]), int(table[1]), float(table[2]), int(table[3]))
     )
-    return _dataset(r, sc)
+    why = (
+        "not asked for (wear=False, railcorr run --no-wear)"
+        if not wear
+        else (crosses_wear_zone(sc, start, end))
+    )
+    if why is None:
+        ds = _run_with_wear(sc, start, end, shift_lead, tab, progress, progress_every)
+        if int(ds.attrs["interrupted"]):
+            why = "the run was stopped before its end"
+    else:
+        r = _core.run_passage(
+            sc.to_json(),
+            start=start,
+            end=end,
+            shift_lead=shift_lead,
+            table=tab,
+            progress=progress,
+            progress_every=progress_every,
+        )
+        ds = _dataset(r, sc)
+    ds.attrs["wear"] = int(why is None)
+    ds.attrs["wear_note"] = (
+        "the wear of this passage in the wear zone (variables of an evolution file, passage "
+        "dimension of length 1)"
+        if why is None
+        else f"no wear computed: {why}"
+    )
+    return ds
+
+
+def _track_length(sc: Scenario) -> float:
+    c = sc["curve"]
+    return c["tangent_length"] + c["transition_length"] + c["circular_length"]
+
+
+def crosses_wear_zone(
+    sc: Scenario, start: float | None = None, end: float | None = None
+) -> str | None:
+    """None if in a run from bogie `start` to `end` (m; None: the defaults of ``run``) every
+    wheel crosses the whole wear zone, the condition of the wear engine
+    (crates/railcorr/src/evolution.rs, ``Evolution::new``): the leading wheelset starts at least
+    half a contact grid (grid_nx x grid_dx / 2) before the zone and the trailing wheelset ends
+    past it. Otherwise why not, in words."""
+    lt = sc["vehicle"]["half_wheelbase"]
+    s0 = lt if start is None else float(start)
+    s1 = _track_length(sc) - lt if end is None else float(end)
+    z0 = sc["curve"]["tangent_length"] + sc["wear"]["zone_start"]
+    z1 = z0 + sc["wear"]["zone_length"]
+    margin = 0.5 * sc["contact"]["grid_nx"] * sc["contact"]["grid_dx"]
+    zone = f"the wear zone ({z0:g}–{z1:g} m)"
+    if s1 + lt < z0:
+        return f"the run ends before {zone}"
+    if s0 - lt > z1:
+        return f"the run starts after {zone}"
+    if s0 + lt > z0 - margin:
+        return (
+            f"the run starts with the leading wheelset at {s0 + lt:g} m, not before {zone} "
+            f"(by half a contact grid, {margin * 1e3:g} mm): not every wheel crosses all of it"
+        )
+    if s1 - lt < z1:
+        return (
+            f"the run ends with the trailing wheelset at {s1 - lt:g} m, before the end of {zone}:"
+            " not every wheel crosses all of it"
+        )
+    return None
+
+
+def _run_with_wear(sc, start, end, shift_lead, table, progress, progress_every) -> xr.Dataset:
+    """The passage run by the wear engine over the whole run (its `end` given: the engine's own
+    default stops a metre past the zone)."""
+    from railcorr.evolution import Engine, add_wear_of_single_passage
+
+    lt = sc["vehicle"]["half_wheelbase"]
+    stop = _track_length(sc) - lt if end is None else float(end)
+    try:
+        eng = Engine.new(sc, start=start, end=stop, table=table, shift_lead=shift_lead)
+        r = eng.run_passage(progress=progress, progress_every=progress_every)
+    except RailcorrError as e:
+        raise RailcorrError(
+            f"{e} (the wear of the passage; a run of the dynamics only: wear=False, "
+            "railcorr run --no-wear)"
+        ) from None
+    ds = _dataset(r, sc)
+    if not r["interrupted"]:
+        add_wear_of_single_passage(ds, r)
+    return ds
 
 
 def _dataset(r: dict, sc: Scenario) -> xr.Dataset:
@@ -82,8 +170,11 @@ def _dataset(r: dict, sc: Scenario) -> xr.Dataset:
             {"long_name": "wheel: 1, 3 high (left) rail; 1, 2 leading"},
         ),
         "wheelset": ("wheelset", np.arange(1, 3), {"long_name": "1 leading, 2 trailing"}),
-        "patch": ("patch", np.array(["tread", "flange"]),
-                  {"long_name": "contact patch: tread and flange zones of the wheel profile"}),
+        "patch": (
+            "patch",
+            np.array(["tread", "flange"]),
+            {"long_name": "contact patch: tread and flange zones of the wheel profile"},
+        ),
         "side": ("side", np.array(["left", "right"])),
     }
     data = {}

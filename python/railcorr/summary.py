@@ -75,7 +75,8 @@ def _curve_marks(sc: dict) -> tuple[float, float, float]:
 def passage_summary(ds: xr.Dataset) -> Summary:
     """The summary of one passage: loads, steady curving, creep-force saturation, the Table-3
     accelerations in the wear zone (with the paper's row where the case is the paper's), the
-    spectral peaks of the normal load, the run's numbers; and the warnings."""
+    spectral peaks of the normal load, the wear of the passage (or why none was computed), the
+    run's numbers; and the warnings."""
     sc = json.loads(ds.attrs["scenario"])
     out = Summary()
     lines = out.lines
@@ -175,6 +176,7 @@ def passage_summary(ds: xr.Dataset) -> Summary:
             f"the run ends before the leading wheelset reaches the wear zone ({wz0:g} m): "
             "no Table 3, no spectrum"
         )
+    _single_passage_wear(ds, sc, out)
     lines.append(
         f"{ds.attrs['steps']} steps of {ds.attrs['time_step']:g} s "
         f"(omega dt {ds.attrs['omega_dt']:.3f},"
@@ -330,7 +332,7 @@ def evolution_summary(ds: xr.Dataset) -> Summary:
     """The summary of an evolution: the passages run, the wear each passage adds per wheel (its
     constant and undulatory parts), the shift of the undulatory wave, the material removed, and
     the normal-load amplitude in the wear zone in the first and the last passage."""
-    from railcorr.evolution import wave_depth, wave_shift, wavelength_of, worn
+    from railcorr.evolution import wave_shift, wavelength_of
 
     sc = json.loads(ds.attrs["scenario"])
     out = Summary()
@@ -344,26 +346,7 @@ def evolution_summary(ds: xr.Dataset) -> Summary:
         + (f", each standing for {per} passages ({len(p) * per} in all)" if per > 1 else "")
         + f"; wear zone {wz0:g}–{wz1:g} m, surface grid {ds.sizes['x']} x {ds.sizes['y']} points"
     )
-    wd = worn(ds)["wear_depth"]
-    mean = wd.max("y").mean("x")  # the constant wear: deepest across the head, mean along
-    wave = wave_depth(wd)
-    t = Table(
-        caption="wear of each passage per wheel (nm): the constant part (deepest across the "
-        "head, mean along the zone) and the undulatory part (peak to trough)",
-        columns=tuple(f"{k} {w}" for w in (1, 2, 3, 4) for k in ("mean", "wave")),
-    )
-    for q in _shown_passages(p):
-        t.rows.append(
-            (
-                f"passage {q}",
-                [
-                    float(v) * 1e9
-                    for w in (1, 2, 3, 4)
-                    for v in (mean.sel(passage=q, wheel=w), wave.sel(passage=q, wheel=w))
-                ],
-            )
-        )
-    out.tables.append(t)
+    out.tables.append(_wear_table(ds, _shown_passages(p)))
     if len(p) > 1:
         try:
             sh = wave_shift(ds)
@@ -426,6 +409,91 @@ def evolution_summary(ds: xr.Dataset) -> Summary:
         )
     out.warnings.extend(warnings_of(ds))
     return out
+
+
+def _wear_table(ds: xr.Dataset, passages: list[int]) -> Table:
+    """The wear of each of `passages` per wheel (nm): its constant part (the deepest wear across
+    the head, mean along the fully worn zone) and its undulatory part (peak to trough of the
+    maximum undulatory depth, paper Figs. 16, 19)."""
+    from railcorr.evolution import wave_depth, worn
+
+    wd = worn(ds)["wear_depth"]
+    mean = wd.max("y").mean("x")  # the constant wear: deepest across the head, mean along
+    wave = wave_depth(wd)
+    t = Table(
+        caption="wear of each passage per wheel (nm): the constant part (deepest across the "
+        "head, mean along the zone) and the undulatory part (peak to trough)",
+        columns=tuple(f"{k} {w}" for w in (1, 2, 3, 4) for k in ("mean", "wave")),
+    )
+    for q in passages:
+        t.rows.append(
+            (
+                f"passage {q}",
+                [
+                    float(v) * 1e9
+                    for w in (1, 2, 3, 4)
+                    for v in (mean.sel(passage=q, wheel=w), wave.sel(passage=q, wheel=w))
+                ],
+            )
+        )
+    return t
+
+
+def stick_share(ds: xr.Dataset) -> list[float]:
+    """Share of the contact area in stick along the wear zone, wheels 1-4 (first passage of the
+    file): the stick area summed over the rolling steps over the contact area summed (tread and
+    flange patches together; paper Figs. 14, 15, "the contact area is the sum of its stick and
+    slip areas"). NaN for a wheel never in contact there."""
+    p0 = ds["passage"].values[0]
+    out = []
+    for w in (1, 2, 3, 4):
+        st = float(ds["stick_area"].sel(passage=p0, wheel=w).sum())
+        ca = float(ds["contact_area"].sel(passage=p0, wheel=w).sum())
+        out.append(st / ca if ca > 0 else float("nan"))
+    return out
+
+
+def _single_passage_wear(ds: xr.Dataset, sc: dict, out: Summary) -> None:
+    """The wear lines of a single passage (``railcorr.run`` with wear): the wear per wheel, the
+    stick share, the leading against the trailing wheels' undulatory wear, the material removed;
+    the paper's statements beside them where the case is the paper's (Section 3.1, 0.01 mm)."""
+    from railcorr.evolution import wave_depth, worn
+
+    if not int(ds.attrs.get("wear", 0)) or "wear_depth" not in ds:
+        note = ds.attrs.get("wear_note")
+        if note:
+            out.lines.append(str(note))
+        return
+    lines = out.lines
+    p0 = int(ds["passage"].values[0])
+    out.tables.append(_wear_table(ds, [p0]))
+    case = paper.wear_case(sc)
+    share = stick_share(ds)
+    lines.append(
+        "stick share of the contact area along the wear zone, wheels 1-4: "
+        + ", ".join("–" if not np.isfinite(x) else f"{x:.2f}" for x in share)
+        + (f" (paper: {paper.STICK_SHARE_TEXT})" if case else "")
+    )
+    wave = wave_depth(worn(ds)["wear_depth"]).sel(passage=p0)
+    ratio = [
+        float(wave.sel(wheel=a)) / float(wave.sel(wheel=b))
+        if float(wave.sel(wheel=b)) > 0
+        else float("nan")
+        for a, b in ((1, 3), (2, 4))
+    ]
+    lines.append(
+        "undulatory wear of the leading over the trailing wheel (peak to trough): high rail "
+        f"wheel 1 / wheel 3 {ratio[0]:.2g}, low rail wheel 2 / wheel 4 {ratio[1]:.2g}"
+        + (f" (paper Fig. 16: about {paper.LEADING_TO_TRAILING_WAVE:g})" if case else "")
+    )
+    if "wear_mass" in ds:
+        m = ds["wear_mass"].sel(passage=p0)
+        lines.append(
+            f"material removed in the passage: high rail {float(m.sel(rail=1)) * 1e3:.4g} g, "
+            f"low rail {float(m.sel(rail=2)) * 1e3:.4g} g; "
+            f"{int(ds.attrs.get('contact_solves', 0))} contact solves, "
+            f"{float(ds.attrs.get('wear_seconds', 0.0)):.1f} s"
+        )
 
 
 def _load_amplitude(ds: xr.Dataset):
@@ -540,6 +608,7 @@ __all__ = [
     "growth_summary",
     "passage_summary",
     "receptance_summary",
+    "stick_share",
     "summary_of",
     "sweep_summary",
     "warnings_of",

@@ -128,7 +128,8 @@ def _passage_run(sc: Scenario, options: dict[str, Any]) -> xr.Dataset:
     kw = {k: options[k] for k in ("start", "end", "shift_lead") if options.get(k) is not None}
     if options.get("table") is not None:
         kw["table"] = tuple(options["table"])
-    return run(sc, **kw)
+    # The dynamics only: the reduction reads none of the wear (the evolution kind sweeps it).
+    return run(sc, wear=False, **kw)
 
 
 def _passage_reduce(ds: xr.Dataset) -> xr.Dataset:

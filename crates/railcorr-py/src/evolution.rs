@@ -15,6 +15,7 @@ fn options(
     end: Option<f64>,
     table: Option<(f64, usize, f64, usize)>,
     after_zone: Option<f64>,
+    shift_lead: Option<f64>,
 ) -> EvolutionOptions {
     let d = EvolutionOptions::default();
     let p = PassageOptions::default();
@@ -22,6 +23,7 @@ fn options(
         passage: PassageOptions {
             start,
             end,
+            shift_lead: shift_lead.unwrap_or(p.shift_lead),
             table: table.map_or(p.table, |(y_max, ny, yaw_max, npsi)| TableOptions {
                 y_max,
                 ny,
@@ -36,8 +38,9 @@ fn options(
 }
 
 /// The evolution of the rail surface over passages (paper Fig. 9, Section 3.2).
-/// `Evolution(scenario_json, start=None, end=None, table=None, after_zone=None)`; options as
-/// `run_passage` (`after_zone`: m the trailing wheelset runs past the wear zone, default 1).
+/// `Evolution(scenario_json, start=None, end=None, table=None, after_zone=None,
+/// shift_lead=None)`; options as `run_passage` (`after_zone`: m the trailing wheelset runs past
+/// the wear zone, default 1).
 #[pyclass(module = "railcorr._core")]
 pub struct Evolution {
     engine: Engine,
@@ -46,7 +49,7 @@ pub struct Evolution {
 #[pymethods]
 impl Evolution {
     #[new]
-    #[pyo3(signature = (scenario_json, start=None, end=None, table=None, after_zone=None))]
+    #[pyo3(signature = (scenario_json, start=None, end=None, table=None, after_zone=None, shift_lead=None))]
     fn new(
         py: Python<'_>,
         scenario_json: &str,
@@ -54,9 +57,10 @@ impl Evolution {
         end: Option<f64>,
         table: Option<(f64, usize, f64, usize)>,
         after_zone: Option<f64>,
+        shift_lead: Option<f64>,
     ) -> PyResult<Self> {
         let sc = crate::parse_scenario(scenario_json)?;
-        let o = options(start, end, table, after_zone);
+        let o = options(start, end, table, after_zone, shift_lead);
         let engine = py
             .detach(|| Engine::new(&sc, o))
             .map_err(crate::engine_err)?;
@@ -66,7 +70,8 @@ impl Evolution {
     /// A study continued from `checkpoint()` bytes of the same scenario and options; raises
     /// RailcorrError (one line) for another scenario or program version, or damaged bytes.
     #[staticmethod]
-    #[pyo3(signature = (scenario_json, data, start=None, end=None, table=None, after_zone=None))]
+    #[allow(clippy::too_many_arguments)]
+    #[pyo3(signature = (scenario_json, data, start=None, end=None, table=None, after_zone=None, shift_lead=None))]
     fn restore(
         py: Python<'_>,
         scenario_json: &str,
@@ -75,9 +80,10 @@ impl Evolution {
         end: Option<f64>,
         table: Option<(f64, usize, f64, usize)>,
         after_zone: Option<f64>,
+        shift_lead: Option<f64>,
     ) -> PyResult<Self> {
         let sc = crate::parse_scenario(scenario_json)?;
-        let o = options(start, end, table, after_zone);
+        let o = options(start, end, table, after_zone, shift_lead);
         let engine = py
             .detach(|| Engine::restore(&sc, o, data))
             .map_err(crate::engine_err)?;

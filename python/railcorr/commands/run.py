@@ -57,10 +57,17 @@ def run_command(
     start: float | None = None,
     end: float | None = None,
     table: tuple[float, int, float, int] | None = None,
+    wear: bool | None = None,
 ) -> xr.Dataset:
     """The command; returns the results Dataset. Raises RailcorrError (one line, exit status 2)
-    for bad input, ``typer.Exit(130 | 143)`` when stopped by a signal."""
-    options = {"start": start, "end": end, "table": None if table is None else list(table)}
+    for bad input, ``typer.Exit(130 | 143)`` when stopped by a signal. `wear`: False runs a
+    single passage without its wear (None: the default, wear; on a resume, the run's own)."""
+    options = {
+        "start": start,
+        "end": end,
+        "table": None if table is None else list(table),
+        "wear": wear,
+    }
     if resume is not None:
         run_dir = Path(resume)
         if out is not None and Path(out).resolve() != run_dir.resolve():
@@ -100,6 +107,12 @@ def run_command(
         n_pass = int(passages if passages is not None else sc["wear"]["passages"])
         if n_pass < 1:
             raise RailcorrError(f"--passages = {n_pass}: must be at least 1")
+        if wear is False and n_pass > 1:
+            raise RailcorrError(
+                f"--no-wear with --passages = {n_pass}: an evolution is the wear of its passages;"
+                " --no-wear is for a single passage"
+            )
+        options["wear"] = wear is not False
         try:
             old = checkpoint.read(run_dir)
         except RailcorrError:
@@ -215,6 +228,7 @@ def _single(sc, run_dir, ck, resuming, console, options, table, stop) -> xr.Data
             table=table,
             progress=cb,
             progress_every=PROGRESS_EVERY,
+            wear=bool(options.get("wear", True)),
         )
         done = not ds.attrs["interrupted"]
         if done:

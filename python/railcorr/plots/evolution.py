@@ -426,8 +426,10 @@ def normal_load_spectra(ds: xr.Dataset):
 
 
 def figures_of_one_passage(ds: xr.Dataset) -> Figures:
-    """The wear figures of one passage of an evolution (a passage Dataset with its wear, as in
-    DIR/passages/passage-NNNN.nc): patterns, maximum undulatory depth, contact along the zone."""
+    """The wear figures of one passage (paper Section 3.1, Figs. 14-17): patterns, maximum
+    undulatory depth, contact along the zone; of a passage Dataset with its wear, that of a
+    passage of an evolution (DIR/passages/passage-NNNN.nc) or of a single passage
+    (``railcorr.run``: its wear variables already have a passage dimension of length 1)."""
     import json
 
     from railcorr.evolution import PER_PASSAGE, evolution_dataset
@@ -435,7 +437,10 @@ def figures_of_one_passage(ds: xr.Dataset) -> Figures:
 
     sc = Scenario(json.loads(ds.attrs["scenario"]))
     keep = [v for v in (*PER_PASSAGE, "wheelset_distance") if v in ds]
-    one = evolution_dataset([ds[keep].assign_attrs(ds.attrs)], sc)
+    part = ds[keep]
+    if "passage" in part.dims:
+        part = part.isel(passage=0, drop=True)
+    one = evolution_dataset([part.assign_attrs(ds.attrs)], sc)
     return collect(
         one,
         [
