@@ -5,12 +5,15 @@ evolution; its time histories are bitwise those of the same run without wear (th
 passage changes the rail only for later passages). A run that does not cross the zone computes
 none and says why; `--no-wear` / `wear=False` opt out."""
 
+import signal
 import subprocess
 import sys
+import time
 
 import numpy as np
 import pytest
 import railcorr
+import xarray as xr
 from railcorr import _core
 from railcorr.evolution import PER_PASSAGE
 from railcorr.summary import passage_summary
@@ -128,25 +131,75 @@ def cli(*args):
     )
 
 
-def test_the_command_writes_the_wear_and_no_wear_opts_out(tmp_path):
-    scen = tmp_path / "small.toml"
-    scen.write_text(small().to_toml())
-    r = cli("run", str(scen), "-o", str(tmp_path / "w"), "--start", "9.0", "--end", "12.0")
+ARGS = ("--start", "9.0", "--end", "12.0")
+
+
+@pytest.fixture(scope="module")
+def scen(tmp_path_factory):
+    p = tmp_path_factory.mktemp("sc") / "small.toml"
+    p.write_text(small().to_toml())
+    return p
+
+
+@pytest.fixture(scope="module")
+def command_run(scen, tmp_path_factory):
+    out = tmp_path_factory.mktemp("w") / "out"
+    r = cli("run", str(scen), "-o", str(out), *ARGS)
     assert r.returncode == 0, r.stderr
-    assert "stick share of the contact area" in r.stdout
-    ds = railcorr.results.open_results(tmp_path / "w" / "results.nc")
+    return out, r.stdout
+
+
+def test_the_command_writes_the_wear_and_no_wear_opts_out(scen, command_run, tmp_path):
+    out, stdout = command_run
+    assert "stick share of the contact area" in stdout
+    ds = railcorr.results.open_results(out / "results.nc")
     assert ds.attrs["kind"] == "passage" and ds["wear_depth"].dims == ("passage", "wheel", "x", "y")
     for name in ("wear_patterns", "contact_along_zone", "max_undulatory_wear"):
-        assert (tmp_path / "w" / f"{name}.png").stat().st_size > 10_000
+        assert (out / f"{name}.png").stat().st_size > 10_000
     # A complete run's resume with another wear option is refused in one line, nothing changed.
-    r = cli("run", "--resume", str(tmp_path / "w"), "--no-wear")
+    r = cli("run", "--resume", str(out), "--no-wear")
     assert r.returncode == 2 and "wear = True, not False" in r.stderr, r.stderr
-    r = cli(
-        "run", str(scen), "-o", str(tmp_path / "n"), "--start", "9.0", "--end", "12.0", "--no-wear"
-    )
+    r = cli("run", str(scen), "-o", str(tmp_path / "n"), *ARGS, "--no-wear")
     assert r.returncode == 0, r.stderr
     assert "no wear computed: not asked for" in r.stdout
     assert not (tmp_path / "n" / "wear_patterns.png").exists()
     r = cli("run", str(scen), "-o", str(tmp_path / "e"), "--passages", "2", "--no-wear")
     assert r.returncode == 2
     assert "--no-wear with --passages = 2: an evolution is the wear of its passages" in r.stderr
+
+
+def test_ctrl_c_inside_the_passage_then_resume_gives_the_uninterrupted_run(
+    scen, command_run, tmp_path
+):
+    out = tmp_path / "b"
+    p = subprocess.Popen(
+        [sys.executable, "-m", "railcorr.cli", "run", str(scen), "-o", str(out), *ARGS],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    t0 = time.time()
+    while not (out / "checkpoint.bin").exists():  # written just before the passage starts
+        assert p.poll() is None, p.communicate()
+        assert time.time() - t0 < 300
+        time.sleep(0.05)
+    time.sleep(1.0)
+    p.send_signal(signal.SIGINT)
+    stdout, stderr = p.communicate(timeout=300)
+    assert p.returncode == 130, (stdout, stderr)
+    assert "interrupted" in stdout and "railcorr run --resume" in stdout
+    part = railcorr.results.open_results(out / "results.nc")
+    assert int(part.attrs["interrupted"]) == 1 and "wear_depth" not in part
+    r = cli("run", "--resume", str(out))
+    assert r.returncode == 0, r.stderr
+    assert "it runs again from its start" in r.stdout
+    ref = command_run[0] / "results.nc"
+    with (
+        xr.open_dataset(ref, engine="h5netcdf") as a,
+        xr.open_dataset(out / "results.nc", engine="h5netcdf") as b,
+    ):
+        assert set(a.variables) == set(b.variables)
+        for v in a.variables:
+            assert np.asarray(a[v]).tobytes() == np.asarray(b[v]).tobytes(), v
+        for k in set(a.attrs) - WALL:
+            assert np.array_equal(np.asarray(a.attrs[k]), np.asarray(b.attrs.get(k))), k

@@ -234,7 +234,9 @@ def _single(sc, run_dir, ck, resuming, console, options, table, stop) -> xr.Data
         if done:
             bar.update(task, completed=1.0)
         bar.stop()
-        write_netcdf(ds, path)
+        from railcorr.evolution import ENCODING
+
+        write_netcdf(ds, path, encoding=_encoding(ds, ENCODING))
         if not done:
             s = float(ds["distance"].values[-1]) if ds.sizes.get("time", 0) else float("nan")
             _stopped(
