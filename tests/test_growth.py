@@ -2,20 +2,24 @@
 
 Closed forms first (no engine): the band estimator recovers a known gain and shift; the bands'
 resolvability follows the stated rules; the +R / -R irregularity files hold the irregularity
-exactly. Then the real engine on a small study (a 0.25 m wear zone 10 m into the circular curve,
-20 modes per direction, a coarse 1.2 mm contact grid; ~20 s a passage on the shared machine): the
-roughness-driven wear (W(+R) - W(-R)) / 2 is linear in the roughness, and a single-wavelength
-corrugation grows at the rate the broadband spectrum gives its band."""
+exactly; a measured file excites the bands it has content in. Then the real engine on a small
+study (a 0.25 m wear zone 10 m into the circular curve, 20 modes per direction, a coarse 1.2 mm
+contact grid, 0.6 mm for the linearity check): the roughness-driven wear (W(+R) - W(-R)) / 2 is
+linear in the roughness, and a single wavelength on one rail grows at the rate the broadband
+spectrum gives its band."""
 
 import numpy as np
 import pytest
 import railcorr
+import xarray as xr
 from railcorr import _core
 from railcorr.errors import RailcorrError
 from railcorr.growth import (
     MIN_WAVELENGTHS,
+    _excited,
     band_table,
     cross_spectra,
+    file_band_rms,
     growth,
     initial_depth,
     signed_irregularity,
@@ -84,6 +88,33 @@ def test_the_signed_irregularity_files_hold_plus_and_minus_the_irregularity(tmp_
         )
 
 
+def _cosine_file(path, wavelength, amplitude, reach=(80.0, 115.0)):
+    """A measured roughness file (distance m, depth m) of one cosine of amplitude `amplitude`
+    (m), 32 points a wavelength."""
+    s = np.arange(reach[0], reach[1], wavelength / 32)
+    np.savetxt(path, np.column_stack([s, amplitude * np.cos(2 * np.pi * s / wavelength)]))
+    return str(path)
+
+
+def test_a_measured_file_excites_only_the_bands_it_has_content_in(tmp_path):
+    # One cosine of 25.1 mm (a band centre), amplitude 1 um, over 35 m, on the low rail only: its
+    # band rms is a / sqrt(2) (Parseval; the Hann estimate over 1400 wavelengths to ~1e-3), the
+    # file excites that band and no other (the leakage of the window and the interpolation's
+    # images lie below FILE_FLOOR); two files: the union of their bands.
+    lam = 10**-1.6
+    low = _cosine_file(tmp_path / "low.txt", lam, 1e-6)
+    g = file_band_rms(low)
+    assert abs(g(lam / 10**0.05, lam * 10**0.05) / (1e-6 / np.sqrt(2)) - 1) < 1e-2
+    assert abs(g.peak / (1e-6 / np.sqrt(2)) - 1) < 1e-2
+    sc = {"corrugation": {"kind": "none"}, "roughness": {"kind": "file", "file_low": low}}
+    sc["roughness"]["file_high"] = ""
+    bt = band_table((0.01, 1.0), zone=10.0, dx=1e-3, excited=_excited(sc))
+    assert np.array_equal(np.flatnonzero(bt["resolvable"]), [4])  # the 25.1 mm band
+    sc["roughness"]["file_high"] = _cosine_file(tmp_path / "high.txt", 10**-1.8, 1e-6)
+    bt = band_table((0.01, 1.0), zone=10.0, dx=1e-3, excited=_excited(sc))
+    assert np.array_equal(np.flatnonzero(bt["resolvable"]), [2, 4])  # + the 15.8 mm band
+
+
 # ---------------------------------------------------------------- the engine
 
 needs_engine = pytest.mark.skipif(
@@ -99,7 +130,17 @@ the contact sticks but for a sliver at the trailing edge thinner than an element
 there -- 1e-13 m, a thousandth of the curve's -- is the grid's: docs/model.md.)"""
 
 LAMBDA = 10**-1.6
-"""The single wavelength (m): the 25.1 mm band centre, 9.5 wavelengths in the worn zone."""
+"""The single wavelength of the low rail (m): the 25.1 mm band centre, 10 wavelengths in the
+worn zone."""
+
+LAMBDA_HIGH = 10**-1.8
+"""The single wavelength of the high rail (m): the 15.8 mm band centre, another band, so that one
+pair of runs checks every wheel and shows each rail's response to the other rail's cosine."""
+
+FINE = {"grid_nx": 31, "grid_ny": 59, "grid_dx": 0.6e-3, "grid_dy": 0.6e-3}
+"""The contact grid of the linearity check (0.6 mm): on the study's 1.2 mm grid the trailing,
+partly sticking wheels' stick/slip boundary moves by whole elements (helper growth-2: wheel 4
+deviates 16.5 % from linearity there; docs/validation.md "Growth-rate spectrum")."""
 
 
 def small(**kw):
@@ -119,19 +160,36 @@ HALF = -20 * np.log10(2.0)
 """roughness.level_reference (dB) of half the amplitude: the same wavenumbers and phases."""
 
 
+def band_amplitude(wavelength):
+    """Amplitude (m) of a cosine with the rms of small()'s roughness spectrum in the band of
+    `wavelength`: sqrt(2) 1 um 10^(L/20), L = 0 dB + 10 dB/decade log10(lambda / 40 mm)."""
+    return np.sqrt(2.0) * 1e-6 * 10 ** (10.0 * np.log10(wavelength / 0.04) / 20.0)
+
+
 @pytest.fixture(scope="module")
-def runs():
-    """railcorr.growth (antisymmetric: +R and -R per seed) of seeds 1-3, of seed 1 at half the
-    amplitude, and of the single-wavelength corrugation: 10 passages."""
+def runs(tmp_path_factory):
+    """railcorr.growth (antisymmetric: +R and -R per seed) of seeds 1-3 and of one cosine on
+    each rail (measured-roughness files, LAMBDA_HIGH on the high rail, LAMBDA on the low one, each
+    of its band's rms in the spectrum): 8 passages on the 1.2 mm grid."""
+    d = tmp_path_factory.mktemp("single")
+    files = {
+        "kind": "file",
+        "file_high": _cosine_file(d / "high.txt", LAMBDA_HIGH, band_amplitude(LAMBDA_HIGH)),
+        "file_low": _cosine_file(d / "low.txt", LAMBDA, band_amplitude(LAMBDA)),
+    }
     return {
         "spectrum": growth(small(), seeds=[1, 2, 3], **RANGE),
-        "half": growth(small(roughness={"level_reference": HALF}), seeds=[1], **RANGE),
-        "single": growth(
-            small(
-                roughness={"kind": "none"},
-                corrugation={"kind": "cosine", "depth": 2e-6, "wavelength": LAMBDA},
-            ),
-            **RANGE,
+        "single": growth(small(roughness=files), **RANGE),
+    }
+
+
+@pytest.fixture(scope="module")
+def linear():
+    """railcorr.growth of seed 1 at full and half the amplitude on the 0.6 mm grid: 4 passages."""
+    return {
+        "full": growth(small(contact=FINE), seeds=[1], **RANGE),
+        "half": growth(
+            small(contact=FINE, roughness={"level_reference": HALF}), seeds=[1], **RANGE
         ),
     }
 
@@ -144,32 +202,22 @@ def _along(ds, v, seed=0):
 LINEARITY = 0.05
 """Tolerance of the linearity check (rms relative): the odd-order terms left in W_lin are O(R^2)
 relative; the dynamics' inputs (loads, creepages) show them below 0.5 % at this roughness,
-shrinking x4 per halving (helper growth-2); the rest is the contact grid's element discreteness
-(measured, W_lin full vs half, wheels 1-4: 1.8/0.9/4.4/16.5 % on 1.2 mm, 0.7/1.1/2.4/4.6 % on
-0.6 mm)."""
-
-GAP_LINEARITY = (
-    "measured by helper growth-2: on this study's 1.2 mm grid wheel 4 (trailing, low rail, partly "
-    "sticking) deviates 16.5 % (wheels 1-3: 2.2/0.9/4.4 %, rails 2.2/3.3 %): the stick/slip "
-    "boundary's element discreteness, 4.6 % on a 0.6 mm grid (31 x 59), which doubles the cost; "
-    "the test is not yet on that grid (see /work/notes/issue-11-growth.md, growth-2)"
-)
-
-GAP_SINGLE = (
-    "measured by helper growth-2: wheels 1, 3, 4 agree, wheel 2 (leading, low rail) does not "
-    "(+2.3e-5 vs -2.6e-5 +- 0.6e-5): the cosine lies on both rails in phase, the spectrum's rails "
-    "are independent, so the cosine also carries the response to the other rail's (likely cause, "
-    "not verified); the right check is a cosine on one rail only (not yet written)"
-)
+shrinking x4 per halving (helper growth-2); the rest is the contact grid's element discreteness,
+which converges with the grid (W_lin full vs half, wheels 1-4: 1.8/0.9/4.4/16.5 % on 1.2 mm,
+0.7/1.1/2.4/4.6 % on 0.6 mm, growth-2, before the contact code's speed-up)."""
 
 
 @needs_engine
-@pytest.mark.xfail(strict=True, reason=GAP_LINEARITY)
-def test_halving_the_roughness_halves_the_undulatory_wear_it_causes(runs):
+def test_halving_the_roughness_halves_the_undulatory_wear_it_causes(linear):
     # Linearity of W_lin = (W(+R) - W(-R)) / 2 along the rail (seed 1 at full and half the
-    # amplitude: level - 6.02 dB, the same phases and wavenumbers): even-order terms cancel; the
-    # odd ones are O(R^2) relative. Tolerance LINEARITY.
-    full, half = runs["spectrum"], runs["half"]
+    # amplitude: level - 6.02 dB, the same phases and wavenumbers; the 0.6 mm grid FINE): the
+    # even-order terms cancel, the odd ones are O(R^2) relative. Tolerance LINEARITY.
+    full, half = linear["full"], linear["half"]
+    # the fully worn part of the zone (where every wheel's patch passed whole) may differ by an
+    # element between the runs: compare on the common points
+    xs = np.intersect1d(full["x"].values, half["x"].values)
+    assert xs.size >= full.sizes["x"] - 2
+    full, half = full.sel(x=xs), half.sel(x=xs)
     for v in ("wear_along_rail", "rail_wear_along_rail"):
         a, b = _along(full, v), _along(half, v)
         err = np.sqrt(((a - 2 * b) ** 2).mean(-1) / (a**2).mean(-1))
@@ -179,7 +227,8 @@ def test_halving_the_roughness_halves_the_undulatory_wear_it_causes(runs):
     ra = full["roughness_along_rail"].isel(seed=0, passage=0, wheel=0).values
     rb = half["roughness_along_rail"].isel(seed=0, passage=0, wheel=0).values
     np.testing.assert_allclose(ra, 2 * rb, rtol=1e-12, atol=1e-18)
-    # and so the growth rates are the same
+    # and so the growth rates are the same (each run's own spectrum)
+    full, half = linear["full"], linear["half"]
     ok = full["resolvable"].values.astype(bool)
     g1 = full["growth"].isel(seed=0, passage=0).values[..., ok]
     g2 = half["growth"].isel(seed=0, passage=0).values[..., ok]
@@ -187,25 +236,72 @@ def test_halving_the_roughness_halves_the_undulatory_wear_it_causes(runs):
     np.testing.assert_allclose(g2, g1, atol=LINEARITY * np.abs(g1).max())
 
 
+def _transfer(ds, wheel_from, wheel_to, j):
+    """Re(sum W_to R_from*) / sum |R_from|^2 in band j: the wear of one wheel per unit of the
+    surface another wheel ran on (the cross-rail response)."""
+    w = ds["wear_along_rail"].isel(seed=0, passage=0, wheel=wheel_to - 1).values
+    r = ds["roughness_along_rail"].isel(seed=0, passage=0, wheel=wheel_from - 1).values
+    lo, hi = ds["band_lower"].values[j : j + 1], ds["band_upper"].values[j : j + 1]
+    c, rr, _ = cross_spectra(w, r, float(ds.attrs["dx"]), lo, hi)
+    return float(c[0].real / rr[0])
+
+
+GAP_SINGLE = (
+    "measured by helper growth-3 (one cosine on each rail, 1.2 mm grid): wheels 1, 3, 4 and rail "
+    "1 agree, wheel 2 (leading, low rail) does not: +2.31e-5 vs -2.61e-5 +- 0.61e-5 a passage "
+    "(rail 2: +0.82e-5 vs -3.39e-5 +- 0.68e-5), as with the cosine on both rails (+2.29e-5): "
+    "the cross-rail response is small (wheel 1 per unit of the low rail's cosine -6.0e-7, "
+    "wheel 2 per unit of the high rail's -4.6e-8), not the cause; see docs/validation.md"
+)
+
+
 @needs_engine
 @pytest.mark.xfail(strict=True, reason=GAP_SINGLE)
 def test_a_single_wavelength_grows_at_the_rate_of_its_band_in_the_spectrum(runs):
-    # The corrugation of one wavelength (25.1 mm, a band centre) gives the growth rate the
-    # broadband spectrum (3 seeds) gives that band, within the spread of the seeds: |g_single -
+    # One cosine on each rail (LAMBDA_HIGH on the high rail, wheels 1 and 3; LAMBDA on the low
+    # one, wheels 2 and 4) gives each wheel the growth rate the broadband spectrum (3 seeds, the
+    # rails independent) gives its rail's band, within the spread of the seeds: |g_single -
     # mean| <= 3 standard deviations of the mean (seed-to-seed scatter: the band's cosines lie
-    # at random wavenumbers over its width, where the response is not constant, and the finite
-    # zone leaks neighbouring bands in).
+    # at random wavenumbers over its width, where the response is not constant, the other rail's
+    # roughness adds its uncorrelated response, and the finite zone leaks neighbouring bands in).
+    # The spectrum's rails are independent, so its expected growth is the response to the
+    # wheel's own rail only: the cosine must lie on one rail (a cosine on both rails in phase
+    # adds the response to the other rail's: helper growth-2's wheel 2 disagreed in sign).
     spec, one = runs["spectrum"], runs["single"]
-    j = int(np.argmin(np.abs(spec["band"].values - LAMBDA)))
-    assert spec["resolvable"].values[j] and one["resolvable"].values[j]
-    assert one["resolvable"].values.sum() == 1  # only the corrugation's band is excited
-    for who, sfx in (("wheel", ""), ("rail", "_rail")):
-        g1 = one[f"growth{sfx}"].isel(seed=0, passage=0, band=j).values
-        m = spec[f"growth{sfx}_mean"].isel(passage=0, band=j).values
-        sd = spec[f"growth{sfx}_std"].isel(passage=0, band=j).values
-        g = spec[f"growth{sfx}"].isel(passage=0, band=j).values
-        print(who, "single", g1, "spectrum", m, "+-", sd, "per seed", g)
-        assert np.all(np.abs(g1 - m) <= 3 * sd / np.sqrt(3) + 1e-3 * np.abs(m)), (who, g1, m, sd)
+    band = spec["band"].values
+    jh, jl = (int(np.argmin(np.abs(band - lam))) for lam in (LAMBDA_HIGH, LAMBDA))
+    assert np.array_equal(np.flatnonzero(one["resolvable"].values), [jh, jl])
+    assert spec["resolvable"].values[jh] and spec["resolvable"].values[jl]
+    cases = [("wheel", w, j) for w, j in ((1, jh), (2, jl), (3, jh), (4, jl))]
+    cases += [("rail", 1, jh), ("rail", 2, jl)]
+    bad = []
+    for who, i, j in cases:
+        sfx = "" if who == "wheel" else "_rail"
+        sel = {"passage": 0, "band": j, who: i - 1}
+        g1 = float(one[f"growth{sfx}"].isel(seed=0, **sel))
+        m = float(spec[f"growth{sfx}_mean"].isel(**sel))
+        sd = float(spec[f"growth{sfx}_std"].isel(**sel))
+        g = spec[f"growth{sfx}"].isel(**sel).values
+        ok = abs(g1 - m) <= 3 * sd / np.sqrt(3) + 1e-3 * abs(m)
+        print(
+            who,
+            i,
+            f"band {band[j] * 1e3:.1f} mm single {g1:.3e} spectrum {m:.3e} +- {sd:.2e}",
+            "per seed",
+            g,
+            "ok" if ok else "FAILS",
+        )
+        if not ok:
+            bad.append((who, i, g1, m, sd))
+    # the other rail's response (printed, docs/validation.md): each rail's wheels' wear in the
+    # other rail's band per unit of the other rail's cosine
+    for src, dst, j in ((2, 1, jl), (2, 3, jl), (1, 2, jh), (1, 4, jh)):
+        print(
+            f"wheel {dst} per unit of wheel {src}'s surface, band {band[j] * 1e3:.1f} mm:",
+            f"{_transfer(one, src, dst, j):.3e}",
+            f"(own: {_transfer(one, src, src, j):.3e})",
+        )
+    assert not bad, bad
 
 
 @needs_engine
@@ -226,3 +322,101 @@ def test_the_growth_file_is_drawn_and_reported(runs, tmp_path):
     html = write_report(ds, tmp_path / "report.html", "railcorr growth", figures=plots.figures(ds))
     text = html.read_text()
     assert "growth rate per passage" in text and "not resolvable" in text
+
+
+SMALL_TOML = """preset = "jin2006"
+[track_model]
+modes_vertical = 20
+modes_lateral = 20
+modes_torsion = 20
+[wear]
+zone_start = 90.0
+zone_length = 0.25
+passages = 1
+[contact]
+grid_nx = 15
+grid_ny = 29
+grid_dx = 1.2e-3
+grid_dy = 1.2e-3
+[corrugation]
+kind = "none"
+[roughness]
+kind = "spectrum"
+wavelength_min = 0.01
+wavelength_max = 0.1
+seed = 1
+[receptance]
+spans = 8
+modes_vertical = 20
+modes_lateral = 20
+modes_torsion = 40
+modes_natural = 20
+frequency_step = 50.0
+"""
+"""small() as a scenario file, with a coarse receptance (the coupled resonances' path)."""
+
+
+def _cli(*args):
+    import subprocess
+    import sys
+
+    return subprocess.run(
+        [sys.executable, "-m", "railcorr.cli", *args], capture_output=True, text=True
+    )
+
+
+@needs_engine
+def test_the_growth_command_writes_the_spectrum_report_and_redraws(tmp_path):
+    # `railcorr growth` end to end on small() (one seed, +R and -R: 2 passages, the receptance
+    # for the marks): growth.nc of kind "growth", the report, and `railcorr plot` redraws it.
+    scen = tmp_path / "small.toml"
+    scen.write_text(SMALL_TOML)
+    out = tmp_path / "out"
+    r = _cli(
+        "growth",
+        str(scen),
+        "-o",
+        str(out),
+        "--seed",
+        "1",
+        "--band-max",
+        "0.1",
+        "--start",
+        "98.5",
+        "--end",
+        "101.8",
+    )
+    assert r.returncode == 0, r.stderr
+    assert "Growth-rate spectrum" in r.stdout
+    ds = xr.open_dataset(out / "growth.nc", engine="h5netcdf")
+    assert ds.attrs["kind"] == "growth" and ds.attrs["method"] == "antisymmetric"
+    assert list(ds["seed"].values) == [1] and ds.sizes["band"] == 11
+    assert ds["resolvable"].values.sum() == 5  # 10 - 25 mm in the 0.2532 m worn zone
+    assert np.size(ds.attrs["coupled_resonances_hz"]) >= 1
+    assert (out / "report.html").stat().st_size > 20_000
+    p = _cli("plot", str(out / "growth.nc"), "-o", str(tmp_path / "again"))
+    assert p.returncode == 0, p.stderr
+    assert (tmp_path / "again" / "growth_wavelength.png").stat().st_size > 10_000
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "message"),
+    [
+        (
+            '[corrugation]\nkind = "none"',
+            '[dent]\nkind = "vertical"\n[corrugation]\nkind = "none"',
+            'dent.kind = "vertical"',
+        ),
+        ("zone_length = 0.25", "zone_length = 0.05", "wear.zone_length = 0.05 m"),
+    ],
+)
+def test_the_growth_command_refuses_bad_input_in_one_line(tmp_path, old, new, message):
+    # before any passage: exit 2, one line naming the key and value, no traceback
+    scen = tmp_path / "bad.toml"
+    assert old in SMALL_TOML
+    scen.write_text(SMALL_TOML.replace(old, new))
+    r = _cli("growth", str(scen), "-o", str(tmp_path / "out"))
+    assert r.returncode == 2
+    lines = [ln for ln in (r.stderr + r.stdout).splitlines() if ln.strip()]
+    assert len(lines) == 1 and message in lines[0], lines
+    assert "Traceback" not in r.stderr

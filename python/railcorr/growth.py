@@ -452,8 +452,50 @@ def _band_rms(power: np.ndarray, series: np.ndarray) -> np.ndarray:
 # ---------------------------------------------------------------- running
 
 
+FILE_FLOOR = 1e-3
+"""A measured roughness file excites a band if its rms in the band is at least this fraction
+(-60 dB) of the rms in its strongest one-third-octave band: measured rail roughness spans some
+30-40 dB over 10 mm - 1 m (EN 15610 / ISO 3095 spectra), the Hann window's leakage over a file
+of many wavelengths lies far below -60 dB, and the linear interpolation's images lie at the
+sampling wavenumber, outside the bands."""
+
+
+def file_band_rms(path: str) -> Callable[[float, float], float]:
+    """The rms (m) of a measured roughness file (``[roughness]`` kind "file") between the
+    wavelengths lo and hi (m): its depth resampled at its median spacing over its length, mean
+    and trend off, Hann window, 8x zero padding, Parseval over the wavenumbers 1/hi .. 1/lo
+    (the estimator's ``cross_spectra`` on the whole file); also the peak band's rms as
+    ``f.peak``, over the one-third octaves from 4 samples to a tenth of the file's length."""
+    xs, ws = _read_measured(path)
+    if xs.size < 16:
+        raise RailcorrError(
+            f"{path}: {xs.size} points: too few for the roughness file's spectrum (16 at least)"
+        )
+    h = float(np.median(np.diff(xs)))
+    s = xs[0] + h * np.arange(int((xs[-1] - xs[0]) / h) + 1)
+    v = np.interp(s, xs, ws)
+    b = third_octave_bands(4.0 * h, 0.1 * (s[-1] - s[0]))
+    nfft = 1 << int(math.ceil(math.log2(8 * v.size)))
+    power = np.abs(np.fft.rfft(_prepare(v), nfft)) ** 2
+    q = np.fft.rfftfreq(nfft, h)  # 1/lambda, 1/m
+
+    def rms(lo: float, hi: float) -> float:
+        p = power[(q >= 1.0 / hi) & (q <= 1.0 / lo)].sum()
+        return float(_band_rms(np.array(p), v))
+
+    peak = max((rms(lo, hi) for _, lo, hi in b), default=0.0)
+    rms.peak = peak  # type: ignore[attr-defined]
+    return rms
+
+
 def _excited(sc: dict) -> Callable[[float, float], bool]:
+    """Whether the initial irregularity of `sc` has content in the band of wavelengths (lo, hi):
+    the cosine corrugation's wavelength lies in it, a roughness spectrum's bands overlap it, a
+    measured file's rms in it is at least FILE_FLOOR of its peak band's (``file_band_rms``)."""
     c, r = sc["corrugation"], sc["roughness"]
+    files = []
+    if r["kind"] == "file":
+        files = [file_band_rms(p) for p in (r["file_high"], r["file_low"]) if p]
 
     def f(lo: float, hi: float) -> bool:
         if c["kind"] != "none" and c["depth"] > 0 and lo <= c["wavelength"] <= hi:
@@ -461,7 +503,7 @@ def _excited(sc: dict) -> Callable[[float, float], bool]:
         if r["kind"] == "spectrum":
             b = third_octave_bands(r["wavelength_min"], r["wavelength_max"])
             return bool(np.any((b[:, 2] > lo) & (b[:, 1] < hi)))
-        return r["kind"] == "file"
+        return any(g.peak > 0 and g(lo, hi) >= FILE_FLOOR * g.peak for g in files)
 
     return f
 
@@ -513,6 +555,15 @@ def growth(
         raise RailcorrError(
             f"bands = ({lo:g}, {hi:g}) m: need 0 < lowest < highest band centre, spanning at "
             "least one one-third-octave centre 10^(n/10) m"
+        )
+    zone, first = float(sc["wear"]["zone_length"]), float(third_octave_bands(lo, hi)[0, 0])
+    if zone < MIN_WAVELENGTHS * first:
+        # the fully worn part is shorter still: no band could be resolved, refuse before running
+        raise RailcorrError(
+            f"wear.zone_length = {zone:g} m: too short for any band from {first * 1e3:.3g} mm: "
+            f"the worn zone must hold {MIN_WAVELENGTHS:.3g} wavelengths of a band centre "
+            f"({MIN_WAVELENGTHS * first:.3g} m for the shortest band); lengthen "
+            "wear.zone_length or lower the shortest band"
         )
     seeded = sc["roughness"]["kind"] == "spectrum"
     if seeds is None:
@@ -839,6 +890,7 @@ __all__ = [
     "band_table",
     "coupled_resonances",
     "cross_spectra",
+    "file_band_rms",
     "growth",
     "growth_dataset",
     "initial_depth",

@@ -22,7 +22,6 @@ G = 9.81
 """Gravity used to express accelerations in g, as in the paper's Table 3 (m/s^2)."""
 
 
-
 def outputs() -> list[dict]:
     """The passage's recorded histories as the engine declares them (name, unit, dims after
     ``time``, description), in row order: the one declaration the Dataset, the docs and the
@@ -58,8 +57,9 @@ def run(
         start=start,
         end=end,
         shift_lead=shift_lead,
-        table=None if table is None else (float(table[0]), int(table[1]), float(table[2]),
-                                          int(table[3])),
+        table=None
+        if table is None
+        else (float(table[0]), int(table[1]), float(table[2]), int(table[3])),
         progress=progress,
         progress_every=progress_every,
     )
@@ -82,8 +82,11 @@ def _dataset(r: dict, sc: Scenario) -> xr.Dataset:
             {"long_name": "wheel: 1, 3 high (left) rail; 1, 2 leading"},
         ),
         "wheelset": ("wheelset", np.arange(1, 3), {"long_name": "1 leading, 2 trailing"}),
-        "patch": ("patch", np.array(["tread", "flange"]),
-                  {"long_name": "contact patch: tread and flange zones of the wheel profile"}),
+        "patch": (
+            "patch",
+            np.array(["tread", "flange"]),
+            {"long_name": "contact patch: tread and flange zones of the wheel profile"},
+        ),
         "side": ("side", np.array(["left", "right"])),
     }
     data = {}
