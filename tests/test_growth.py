@@ -251,7 +251,10 @@ GAP_SINGLE = (
     "1 agree, wheel 2 (leading, low rail) does not: +2.31e-5 vs -2.61e-5 +- 0.61e-5 a passage "
     "(rail 2: +0.82e-5 vs -3.39e-5 +- 0.68e-5), as with the cosine on both rails (+2.29e-5): "
     "the cross-rail response is small (wheel 1 per unit of the low rail's cosine -6.0e-7, "
-    "wheel 2 per unit of the high rail's -4.6e-8), not the cause; see docs/validation.md"
+    "wheel 2 per unit of the high rail's -4.6e-8), not the cause; nor the other bands (seed 1's "
+    "eight band cosines alone: -3.28e-5); wheel 2's single-cosine gain changes sign inside the "
+    "band (Re H -2.8e-5 at 22.4 mm, +2.3e-5 at 25.1 mm), superposition of two holds to 4 %: "
+    "likely the gain varies within the band faster than sampled (docs/validation.md)"
 )
 
 
