@@ -82,7 +82,11 @@ def _resolve(doc: dict[str, Any], seen: tuple[str, ...] = ()) -> dict[str, Any]:
     if name in seen:
         raise ScenarioError(f'preset = "{name}": presets refer to each other in a loop')
     if name == DEFAULT_PRESET:
-        base = defaults()
+        # The default preset is the schema's defaults plus what its file changes (the wear
+        # zone's contact grid); every other preset's chain ends here.
+        over = _preset_overrides(name)
+        over.pop("preset", None)
+        base = _merge(defaults(), over)
     else:
         base = _resolve(_preset_overrides(name), (*seen, name))
     return _merge(base, doc)
