@@ -117,20 +117,7 @@ impl Evolution {
     ) -> PyResult<Bound<'py, PyDict>> {
         let engine = &mut self.engine;
         let res = py.detach(|| {
-            let mut cb = |frac: f64, s: f64| -> bool {
-                match &progress {
-                    None => true,
-                    Some(f) => Python::attach(|py| {
-                        if py.check_signals().is_err() {
-                            return false;
-                        }
-                        match f.call1(py, (frac, s)) {
-                            Ok(r) => r.extract::<Option<bool>>(py).ok().flatten().unwrap_or(true),
-                            Err(_) => false,
-                        }
-                    }),
-                }
-            };
+            let mut cb = crate::passage::progress_callback(&progress);
             engine.run_passage(&mut cb)
         });
         let pw = res.map_err(crate::engine_err)?;

@@ -59,20 +59,7 @@ fn run_passage<'py>(
     };
     let result = py.detach(|| {
         let mut p = Passage::new(&sc, opts)?;
-        let mut cb = |frac: f64, s: f64| -> bool {
-            match &progress {
-                None => true,
-                Some(f) => Python::attach(|py| {
-                    if py.check_signals().is_err() {
-                        return false;
-                    }
-                    match f.call1(py, (frac, s)) {
-                        Ok(r) => r.extract::<Option<bool>>(py).ok().flatten().unwrap_or(true),
-                        Err(_) => false,
-                    }
-                }),
-            }
-        };
+        let mut cb = progress_callback(&progress);
         p.run(&mut cb)
     });
     let rec = result.map_err(crate::engine_err)?;
@@ -125,4 +112,24 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run_passage, m)?)?;
     m.add_function(wrap_pyfunction!(passage_outputs, m)?)?;
     Ok(())
+}
+
+/// The engine's progress callback from an optional Python `progress(fraction, s_bogie) ->
+/// bool|None`: reacquires the GIL, stops (false) on a pending signal, a False return or an
+/// exception; None keeps going.
+pub(crate) fn progress_callback(progress: &Option<Py<PyAny>>) -> impl FnMut(f64, f64) -> bool + '_ {
+    move |frac: f64, s: f64| -> bool {
+        match progress {
+            None => true,
+            Some(f) => Python::attach(|py| {
+                if py.check_signals().is_err() {
+                    return false;
+                }
+                match f.call1(py, (frac, s)) {
+                    Ok(r) => r.extract::<Option<bool>>(py).ok().flatten().unwrap_or(true),
+                    Err(_) => false,
+                }
+            }),
+        }
+    }
 }
