@@ -15,7 +15,9 @@
 //! Run: `cargo bench -p railcorr --bench contact_wear_sequence`; environment:
 //! `RAILCORR_STEPS` (timed steps, default 100), `RAILCORR_GRIDS` (e.g. "21,41"),
 //! `RAILCORR_TOLS` (e.g. "1e-6"), `RAILCORR_ROUNDS` (interleaved rounds per configuration,
-//! the fastest reported; default 3), `RAILCORR_NEW_ONLY` (skip the old path).
+//! the fastest reported; default 3), `RAILCORR_NEW_ONLY` (skip the old path),
+//! `RAILCORR_FFT_COSTS` (e.g. "10,3": the default path again with these
+//! `Settings::fft_cost`, the switch between the direct and the FFT products).
 
 use criterion::black_box;
 use railcorr::rolling_contact::*;
@@ -60,7 +62,14 @@ struct Run {
     work: Vec<f64>,
 }
 
-fn run(n: usize, tol: f64, solver: SolverPath, extrapolate: bool, steps: usize) -> Run {
+fn run(
+    n: usize,
+    tol: f64,
+    solver: SolverPath,
+    extrapolate: bool,
+    fft_cost: f64,
+    steps: usize,
+) -> Run {
     let d = 16.8e-3 / n as f64;
     let grid = Grid::centred(n, n, d, d);
     let m = Material::identical(G, NU);
@@ -71,6 +80,7 @@ fn run(n: usize, tol: f64, solver: SolverPath, extrapolate: bool, steps: usize) 
         displacements: false,
         solver,
         extrapolate,
+        fft_cost,
         ..Settings::default()
     };
     let mut s = ContactSolver::new(grid, m, settings).unwrap();
@@ -155,22 +165,42 @@ fn main() {
     );
     // the old path first (the reference), then the new one without and with the extrapolated
     // warm start
-    let paths = [
+    let fft = Settings::default().fft_cost;
+    let mut paths: Vec<(String, SolverPath, bool, f64)> = vec![
         (
-            "old (line Gauss-Seidel)",
+            "old (line Gauss-Seidel)".into(),
             SolverPath::LineGaussSeidel,
             false,
+            fft,
         ),
-        ("new, warm start p'", SolverPath::ConjugateGradient, false),
-        ("new (default)", SolverPath::ConjugateGradient, true),
+        (
+            "new, warm start p'".into(),
+            SolverPath::ConjugateGradient,
+            false,
+            fft,
+        ),
+        (
+            "new (default)".into(),
+            SolverPath::ConjugateGradient,
+            true,
+            fft,
+        ),
     ];
     // RAILCORR_NEW_ONLY: skip the old path (quick growth measurements; the ratio columns are
     // then against the first new configuration)
-    let paths: Vec<_> = if std::env::var("RAILCORR_NEW_ONLY").is_ok() {
-        paths[1..].to_vec()
-    } else {
-        paths.to_vec()
-    };
+    if std::env::var("RAILCORR_NEW_ONLY").is_ok() {
+        paths.remove(0);
+    }
+    // RAILCORR_FFT_COSTS: the default path again with other switches between the direct and
+    // the FFT products (Settings::fft_cost), in the same run
+    for c in env_list("RAILCORR_FFT_COSTS", &[]) {
+        paths.push((
+            format!("new, fft_cost {c}"),
+            SolverPath::ConjugateGradient,
+            true,
+            c,
+        ));
+    }
     // rounds: each configuration is run `rounds` times, the rounds interleaved, and its
     // fastest round is reported (the machine is shared: the minimum is the least disturbed
     // estimate of each configuration's own cost, and interleaving exposes all of them to the
@@ -184,8 +214,8 @@ fn main() {
         for &tol in &tols {
             let mut best: Vec<Option<Run>> = paths.iter().map(|_| None).collect();
             for _ in 0..rounds {
-                for (slot, &(_, path, extrapolate)) in best.iter_mut().zip(&paths) {
-                    let r = run(n, tol, path, extrapolate, steps);
+                for (slot, (_, path, extrapolate, fft_cost)) in best.iter_mut().zip(&paths) {
+                    let r = run(n, tol, *path, *extrapolate, *fft_cost, steps);
                     if slot.as_ref().is_none_or(|b| r.ms_per_step < b.ms_per_step) {
                         *slot = Some(r);
                     }
@@ -193,7 +223,7 @@ fn main() {
             }
             let best: Vec<Run> = best.into_iter().map(|r| r.expect("one round")).collect();
             let r0 = &best[0];
-            for ((label, _, _), r) in paths.iter().zip(&best) {
+            for ((label, _, _, _), r) in paths.iter().zip(&best) {
                 let mut df: f64 = 0.0;
                 let mut dw: f64 = 0.0;
                 for (a, b) in r.forces.iter().zip(&r0.forces) {
@@ -214,13 +244,17 @@ fn main() {
                     dw
                 );
             }
-            for ((label, _, _), r) in paths.iter().zip(&best).skip(1) {
+            for ((label, _, _, _), r) in paths.iter().zip(&best).skip(1) {
                 println!(
                     "speed-up {n}x{n} tol {tol:.0e}: old / {label} = {:.2}",
                     r0.ms_per_step / r.ms_per_step
                 );
             }
-            newest.push((n, tol, best.last().expect("paths").ms_per_step));
+            let default = paths
+                .iter()
+                .position(|p| p.0 == "new (default)")
+                .expect("the default path");
+            newest.push((n, tol, best[default].ms_per_step));
         }
     }
     // growth of the default path's step with the grid (issue 9: 81 x 81 <= 30 x 21 x 21)

@@ -457,6 +457,11 @@ pub struct PairConvolver {
     s22: Vec<Complex64>,
     /// Index of -k for each k in the transposed layout (px rows of py).
     neg: Vec<usize>,
+    /// The spectra's real parts when the three are real: kernels symmetric about the origin
+    /// (A11, A22 even in x and in y, A12 odd in both; not the shifted kernels of the transient
+    /// step), whose spectra are real and even, S(-k) = S(k). The product then needs a quarter
+    /// of the multiplications (issue 10).
+    real: Option<[Vec<f64>; 3]>,
 }
 
 impl PairConvolver {
@@ -471,11 +476,23 @@ impl PairConvolver {
                 neg[i * py + j] = ((px - i) % px) * py + (py - j) % py;
             }
         }
+        let s11 = c11.spectrum.clone();
+        // real to rounding (the FFT of an even real sequence): then use the real parts
+        let real = {
+            let (mut re, mut im) = (0.0_f64, 0.0_f64);
+            for v in s11.iter().chain(&s12).chain(&s22) {
+                re = re.max(v.re.abs());
+                im = im.max(v.im.abs());
+            }
+            let part = |s: &[Complex64]| s.iter().map(|v| v.re).collect::<Vec<f64>>();
+            (im <= 1e-12 * re).then(|| [part(&s11), part(&s12), part(&s22)])
+        };
         PairConvolver {
-            s11: c11.spectrum.clone(),
+            s11,
             s12,
             s22,
             neg,
+            real,
             c: c11,
         }
     }
@@ -507,24 +524,27 @@ impl PairConvolver {
         let half = Complex64::new(0.5, 0.0);
         let mhalf_i = Complex64::new(0.0, -0.5);
         let iu = Complex64::new(0.0, 1.0);
-        for k in 0..c.buf_t.len() {
-            let nk = self.neg[k];
-            if nk < k {
-                continue;
+        if let Some([r11, r12, r22]) = &self.real {
+            // real, even spectra: the outputs at -k are the conjugates of those at k
+            for k in 0..c.buf_t.len() {
+                let nk = self.neg[k];
+                if nk < k {
+                    continue;
+                }
+                let (zk, zn) = (c.buf_t[k], c.buf_t[nk]);
+                let fx = (zk + zn.conj()) * half;
+                let fy = (zk - zn.conj()) * mhalf_i;
+                let u = fx * r11[k] + fy * r12[k];
+                let v = fx * r12[k] + fy * r22[k];
+                c.buf_t[k] = u + iu * v;
+                if nk != k {
+                    c.buf_t[nk] = u.conj() + iu * v.conj();
+                }
             }
-            let (zk, zn) = (c.buf_t[k], c.buf_t[nk]);
-            let fx = (zk + zn.conj()) * half;
-            let fy = (zk - zn.conj()) * mhalf_i;
-            let u = self.s11[k] * fx + self.s12[k] * fy;
-            let v = self.s12[k] * fx + self.s22[k] * fy;
-            c.buf_t[k] = u + iu * v;
-            if nk != k {
-                let (gx, gy) = (fx.conj(), fy.conj());
-                let u = self.s11[nk] * gx + self.s12[nk] * gy;
-                let v = self.s12[nk] * gx + self.s22[nk] * gy;
-                c.buf_t[nk] = u + iu * v;
-            }
+        } else {
+            multiply_complex([&self.s11, &self.s12, &self.s22], &self.neg, &mut c.buf_t);
         }
+        let c = &mut self.c;
         c.inverse_data();
         for j in 0..ny {
             let o = off + j * stride;
@@ -539,6 +559,33 @@ impl PairConvolver {
     /// Points of the padded grid (the FFT's size).
     pub fn points(&self) -> usize {
         self.c.px * self.c.py
+    }
+}
+
+/// The spectral 2 x 2 product with complex spectra (kernels not symmetric about the
+/// origin): per pair (k, -k), from `Z = F(vx + i vy)` to `F(ux + i uy)`, in place.
+fn multiply_complex(s: [&[Complex64]; 3], neg: &[usize], buf_t: &mut [Complex64]) {
+    let [s11, s12, s22] = s;
+    let half = Complex64::new(0.5, 0.0);
+    let mhalf_i = Complex64::new(0.0, -0.5);
+    let iu = Complex64::new(0.0, 1.0);
+    for k in 0..buf_t.len() {
+        let nk = neg[k];
+        if nk < k {
+            continue;
+        }
+        let (zk, zn) = (buf_t[k], buf_t[nk]);
+        let fx = (zk + zn.conj()) * half;
+        let fy = (zk - zn.conj()) * mhalf_i;
+        let u = s11[k] * fx + s12[k] * fy;
+        let v = s12[k] * fx + s22[k] * fy;
+        buf_t[k] = u + iu * v;
+        if nk != k {
+            let (gx, gy) = (fx.conj(), fy.conj());
+            let u = s11[nk] * gx + s12[nk] * gy;
+            let v = s12[nk] * gx + s22[nk] * gy;
+            buf_t[nk] = u + iu * v;
+        }
     }
 }
 
@@ -1065,31 +1112,37 @@ mod tests {
 
     #[test]
     fn pair_product_equals_direct_products() {
-        let (nx, ny) = (13, 9);
-        let mk = |c| Kernel::new(c, nx, ny, 1e-3, 0.7e-3, 8e10, 0.3, 0.0, 0.4e-3);
-        let (k11, k12, k22) = (mk(Component::A11), mk(Component::A12), mk(Component::A22));
-        let vx: Vec<f64> = (0..nx * ny).map(|i| ((i * 37 % 11) as f64) - 5.0).collect();
-        let vy: Vec<f64> = (0..nx * ny).map(|i| ((i * 17 % 7) as f64) - 2.0).collect();
-        let n = nx * ny;
-        let (mut a, mut b, mut t) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-        apply_direct(&k11, &vx, &mut a);
-        apply_direct(&k12, &vy, &mut t);
-        a.iter_mut().zip(&t).for_each(|(x, y)| *x += y);
-        apply_direct(&k12, &vx, &mut b);
-        apply_direct(&k22, &vy, &mut t);
-        b.iter_mut().zip(&t).for_each(|(x, y)| *x += y);
-        let (mut ux, mut uy) = (vec![0.0; n], vec![0.0; n]);
-        PairConvolver::new(&k11, &k12, &k22).apply(&vx, &vy, &mut ux, &mut uy);
-        let m = a.iter().chain(&b).fold(0.0_f64, |m, x| m.max(x.abs()));
-        for k in 0..n {
-            assert!((a[k] - ux[k]).abs() < 1e-12 * m && (b[k] - uy[k]).abs() < 1e-12 * m);
-        }
-        // restricted to all rows: the same
-        let mut all = RowSpans::new(ny);
-        all.set(nx, |_| true);
-        apply_pair_spans(&k11, &k12, &k22, &vx, &vy, &mut ux, &mut uy, &all, &all);
-        for k in 0..n {
-            assert!((a[k] - ux[k]).abs() < 1e-12 * m && (b[k] - uy[k]).abs() < 1e-12 * m);
+        // shifted kernels (the transient step's, complex spectra) and unshifted ones (real,
+        // even spectra: the real product path)
+        for (shift, real) in [(0.4e-3, false), (0.0, true)] {
+            let (nx, ny) = (13, 9);
+            let mk = |c| Kernel::new(c, nx, ny, 1e-3, 0.7e-3, 8e10, 0.3, 0.0, shift);
+            let (k11, k12, k22) = (mk(Component::A11), mk(Component::A12), mk(Component::A22));
+            let vx: Vec<f64> = (0..nx * ny).map(|i| ((i * 37 % 11) as f64) - 5.0).collect();
+            let vy: Vec<f64> = (0..nx * ny).map(|i| ((i * 17 % 7) as f64) - 2.0).collect();
+            let n = nx * ny;
+            let (mut a, mut b, mut t) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+            apply_direct(&k11, &vx, &mut a);
+            apply_direct(&k12, &vy, &mut t);
+            a.iter_mut().zip(&t).for_each(|(x, y)| *x += y);
+            apply_direct(&k12, &vx, &mut b);
+            apply_direct(&k22, &vy, &mut t);
+            b.iter_mut().zip(&t).for_each(|(x, y)| *x += y);
+            let (mut ux, mut uy) = (vec![0.0; n], vec![0.0; n]);
+            let mut conv = PairConvolver::new(&k11, &k12, &k22);
+            assert_eq!(conv.real.is_some(), real, "shift {shift}");
+            conv.apply(&vx, &vy, &mut ux, &mut uy);
+            let m = a.iter().chain(&b).fold(0.0_f64, |m, x| m.max(x.abs()));
+            for k in 0..n {
+                assert!((a[k] - ux[k]).abs() < 1e-12 * m && (b[k] - uy[k]).abs() < 1e-12 * m);
+            }
+            // restricted to all rows: the same
+            let mut all = RowSpans::new(ny);
+            all.set(nx, |_| true);
+            apply_pair_spans(&k11, &k12, &k22, &vx, &vy, &mut ux, &mut uy, &all, &all);
+            for k in 0..n {
+                assert!((a[k] - ux[k]).abs() < 1e-12 * m && (b[k] - uy[k]).abs() < 1e-12 * m);
+            }
         }
     }
 

@@ -306,6 +306,14 @@ pub struct Settings {
     /// wear loop's gap changes smoothly from step to step, and the extrapolation leaves a
     /// second-order error). Only the start of the iterations changes, not the solution.
     pub extrapolate: bool,
+    /// CG path: the cost of an FFT product per point and log2(points) of its padded grid, in
+    /// multiply-adds of the restricted direct product (-); each product (normal, tangential,
+    /// the transient shift) takes the cheaper of the two by this estimate. Only the speed
+    /// changes, not the solution (beyond the order of the sums). Default 1, measured on the
+    /// wear loop's steps (issue 10, docs/performance.md "The switch between direct and FFT
+    /// products"): 10, the estimate of issue 9, kept the direct product on patches of ~110
+    /// elements where the FFT on their bounding box is twice as fast.
+    pub fft_cost: f64,
 }
 
 impl Default for Settings {
@@ -325,6 +333,7 @@ impl Default for Settings {
             spin_offset: 1.0 / 6.0,
             solver: SolverPath::ConjugateGradient,
             extrapolate: true,
+            fft_cost: 1.0,
         }
     }
 }
@@ -637,15 +646,12 @@ impl History {
 }
 
 /// Cost of one whole-grid FFT product of the CG path in multiply-adds of the restricted
-/// direct product (a measured ratio, docs/performance.md "issue 9"): the products pick the
-/// cheaper of the two.
-fn fft_cost(grid: &Grid) -> f64 {
+/// direct product, for [`Settings::fft_cost`] per point and log2(points): the products pick
+/// the cheaper of the two.
+fn fft_cost(grid: &Grid, per_point_log: f64) -> f64 {
     let np = (4 * grid.len()) as f64;
-    FFT_COST_PER_POINT_LOG * np * np.log2()
+    per_point_log * np * np.log2()
 }
-
-/// See [`fft_cost`].
-const FFT_COST_PER_POINT_LOG: f64 = 10.0;
 
 /// The rolling-contact solver of one patch: influence coefficients (computed once per grid and
 /// material), work arrays, and the cache of the kernels shifted by the rolling step.
@@ -702,6 +708,14 @@ impl ContactSolver {
                 settings.spin_offset
             ));
         }
+        if settings.fft_cost.is_nan() || settings.fft_cost < 0.0 {
+            return err(format!(
+                "settings.fft_cost = {} (cost of an FFT product per point and log2(points), in \
+                 direct multiply-adds, -): allowed 0 (always FFT) or more (infinity: always \
+                 direct)",
+                settings.fft_cost
+            ));
+        }
         let k33 = Kernel::new(
             Component::A33,
             grid.nx,
@@ -732,7 +746,7 @@ impl ContactSolver {
             TangentialOperator::new(
                 [k0.c11.clone(), k0.c12.clone(), k0.c22.clone()],
                 [&kb.c11, &kb.c12, &kb.c22],
-                FFT_COST_PER_POINT_LOG,
+                settings.fft_cost,
             )
         });
         Ok(ContactSolver {
@@ -748,7 +762,7 @@ impl ContactSolver {
                     material.coupling,
                     0.0,
                 );
-                NormalPcg::new(&k33, &big, FFT_COST_PER_POINT_LOG)
+                NormalPcg::new(&k33, &big, settings.fft_cost)
             }),
             op33: InfluenceOperator::new(k33, if cg_path { 0 } else { settings.fft_threshold }),
             pair0,
@@ -926,7 +940,10 @@ impl ContactSolver {
                         let k = tangential_kernels(&g, &self.material, rolling_step);
                         self.shifted_pair = Some((
                             rolling_step,
-                            PairOperator::new([k.c11, k.c12, k.c22], fft_cost(&g)),
+                            PairOperator::new(
+                                [k.c11, k.c12, k.c22],
+                                fft_cost(&g, self.settings.fft_cost),
+                            ),
                         ));
                     }
                     let op = &mut self.shifted_pair.as_mut().expect("built above").1;

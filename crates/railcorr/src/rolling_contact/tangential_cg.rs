@@ -115,6 +115,9 @@ pub struct CgWorkspace {
     oy: Vec<f64>,
     wx: Vec<f64>,
     wy: Vec<f64>,
+    /// The elements in contact (pn > 0) of the present solve: the loops of the iterations
+    /// run over them only (a third or less of the wear loop's grids, issue 10).
+    active: Vec<usize>,
 }
 
 impl CgWorkspace {
@@ -138,6 +141,7 @@ impl CgWorkspace {
             oy: z(),
             wx: z(),
             wy: z(),
+            active: Vec::with_capacity(n),
         }
     }
 }
@@ -146,6 +150,7 @@ impl CgWorkspace {
 #[allow(clippy::too_many_arguments)]
 fn apply_m(
     op: &mut TangentialOperator,
+    active: &[usize],
     state: &[u8],
     tx: &[f64],
     ty: &[f64],
@@ -156,18 +161,12 @@ fn apply_m(
     outy: &mut [f64],
 ) {
     op.apply(vx, vy, outx, outy);
-    for e in 0..state.len() {
-        match state[e] {
-            STICK => {}
-            SLIP => {
-                let w = outx[e] * tx[e] + outy[e] * ty[e] + mu[e] * (vx[e] * tx[e] + vy[e] * ty[e]);
-                outx[e] = w * tx[e];
-                outy[e] = w * ty[e];
-            }
-            _ => {
-                outx[e] = 0.0;
-                outy[e] = 0.0;
-            }
+    // outside the contact area `out` is not read (v is zero there: see solve_tangential_cg)
+    for &e in active {
+        if state[e] == SLIP {
+            let w = outx[e] * tx[e] + outy[e] * ty[e] + mu[e] * (vx[e] * tx[e] + vy[e] * ty[e]);
+            outx[e] = w * tx[e];
+            outy[e] = w * ty[e];
         }
     }
 }
@@ -180,6 +179,7 @@ fn apply_m(
 #[allow(clippy::too_many_arguments)]
 fn precondition(
     op: &mut TangentialOperator,
+    active: &[usize],
     state: &[u8],
     tx: &[f64],
     ty: &[f64],
@@ -196,37 +196,24 @@ fn precondition(
         let at = d[0] * tx[e] * tx[e] + d[1] * ty[e] * ty[e];
         (at / (at + mu[e])).sqrt()
     };
-    for e in 0..state.len() {
-        match state[e] {
-            STICK => {
-                wx[e] = rx[e];
-                wy[e] = ry[e];
-            }
-            SLIP => {
-                // r is along the tangent already
-                let s = scale(e);
-                wx[e] = s * rx[e];
-                wy[e] = s * ry[e];
-            }
-            _ => {
-                wx[e] = 0.0;
-                wy[e] = 0.0;
-            }
+    // w is zero outside the contact area (set so at the start of the solve)
+    for &e in active {
+        if state[e] == SLIP {
+            // r is along the tangent already
+            let s = scale(e);
+            wx[e] = s * rx[e];
+            wy[e] = s * ry[e];
+        } else {
+            wx[e] = rx[e];
+            wy[e] = ry[e];
         }
     }
     op.product(true, wx, wy, zx, zy);
-    for e in 0..state.len() {
-        match state[e] {
-            STICK => {}
-            SLIP => {
-                let w = scale(e) * (zx[e] * tx[e] + zy[e] * ty[e]);
-                zx[e] = w * tx[e];
-                zy[e] = w * ty[e];
-            }
-            _ => {
-                zx[e] = 0.0;
-                zy[e] = 0.0;
-            }
+    for &e in active {
+        if state[e] == SLIP {
+            let w = scale(e) * (zx[e] * tx[e] + zy[e] * ty[e]);
+            zx[e] = w * tx[e];
+            zy[e] = w * ty[e];
         }
     }
 }
@@ -283,6 +270,15 @@ pub fn solve_tangential_cg(
             }
         }
     }
+    // the contact elements; every vector that enters a product is zero elsewhere (set here
+    // once, the iterations then write on the contact elements only)
+    ws.active.clear();
+    ws.active.extend((0..n).filter(|&e| pn[e] > 0.0));
+    for v in [
+        &mut ws.dx, &mut ws.dy, &mut ws.wx, &mut ws.wy, &mut ws.ex, &mut ws.ey,
+    ] {
+        v.iter_mut().for_each(|x| *x = 0.0);
+    }
     if scale <= 0.0 {
         sx.copy_from_slice(bx);
         sy.copy_from_slice(by);
@@ -309,7 +305,7 @@ pub fn solve_tangential_cg(
         outer += 1;
         // ---- partition update from the slip S of the present tractions ----
         let mut changed = 0usize;
-        for e in 0..n {
+        for &e in &ws.active {
             if state[e] == SLIP {
                 // the element's stick traction with the others held: inside the bound
                 // means the multiplier is negative: stick
@@ -339,10 +335,12 @@ pub fn solve_tangential_cg(
             oy,
             wx,
             wy,
+            active,
         } = &mut *ws;
+        let active = &active[..];
         let mut rr0 = 0.0;
         let mut rz = 0.0;
-        for e in 0..n {
+        for &e in active {
             ex[e] = 0.0;
             ey[e] = 0.0;
             match state[e] {
@@ -375,13 +373,13 @@ pub fn solve_tangential_cg(
             }
             rr0 += rx[e] * rx[e] + ry[e] * ry[e];
         }
-        precondition(op, state, tx, ty, mu, rx, ry, zx, zy, wx, wy);
+        precondition(op, active, state, tx, ty, mu, rx, ry, zx, zy, wx, wy);
         products += 1;
-        for e in 0..n {
+        for &e in active {
             rz += rx[e] * zx[e] + ry[e] * zy[e];
+            dx[e] = zx[e];
+            dy[e] = zy[e];
         }
-        dx.copy_from_slice(zx);
-        dy.copy_from_slice(zy);
         // inner CG (inexact Newton): to 1e-2 of the initial residual, or to a
         // traction-equivalent residual below half the tolerance, whichever comes first
         let target = (1e-4 * rr0).max((0.5 * tol * scale * d[0].min(d[1])).powi(2));
@@ -389,15 +387,15 @@ pub fn solve_tangential_cg(
         let mut inner = 0usize;
         while rr > target && products < max_iter && inner < 200 {
             inner += 1;
-            apply_m(op, state, tx, ty, mu, dx, dy, qx, qy);
+            apply_m(op, active, state, tx, ty, mu, dx, dy, qx, qy);
             products += 1;
-            let dq: f64 = (0..n).map(|e| dx[e] * qx[e] + dy[e] * qy[e]).sum();
+            let dq: f64 = active.iter().map(|&e| dx[e] * qx[e] + dy[e] * qy[e]).sum();
             if dq <= 0.0 {
                 break;
             }
             let alpha = rz / dq;
             let (mut rz_new, mut rr_new) = (0.0, 0.0);
-            for e in 0..n {
+            for &e in active {
                 ex[e] += alpha * dx[e];
                 ey[e] += alpha * dy[e];
                 rx[e] -= alpha * qx[e];
@@ -407,26 +405,23 @@ pub fn solve_tangential_cg(
             if rr_new <= target {
                 break;
             }
-            precondition(op, state, tx, ty, mu, rx, ry, zx, zy, wx, wy);
+            precondition(op, active, state, tx, ty, mu, rx, ry, zx, zy, wx, wy);
             products += 1;
-            for e in 0..n {
+            for &e in active {
                 rz_new += rx[e] * zx[e] + ry[e] * zy[e];
             }
             let beta = rz_new / rz;
             rz = rz_new;
             rr = rr_new;
-            for e in 0..n {
+            for &e in active {
                 dx[e] = zx[e] + beta * dx[e];
                 dy[e] = zy[e] + beta * dy[e];
             }
         }
         // ---- the step, back onto the circles, new slip elements ----
-        for e in 0..n {
+        for &e in active {
             ox[e] = px[e];
             oy[e] = py[e];
-            if state[e] == OUTSIDE {
-                continue;
-            }
             let (mut ux, mut uy) = (px[e] + ex[e], py[e] + ey[e]);
             let t = ux.hypot(uy);
             let g = bound[e];
@@ -451,7 +446,7 @@ pub fn solve_tangential_cg(
         // multiplier has turned negative would stick: not converged
         let mut rmax: f64 = 0.0;
         let mut flips = 0usize;
-        for e in 0..n {
+        for &e in active {
             match state[e] {
                 STICK => {
                     rmax = rmax.max((sx[e] / d[0]).abs()).max((sy[e] / d[1]).abs());
