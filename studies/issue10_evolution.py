@@ -21,7 +21,9 @@ written so far in ``DIR/passages/passage-NNNN.nc``). For each run it prints:
   23; paper ~ +4 mm wheel 1, ~ -6 mm wheel 2, ~0 wheels 3, 4) and of each passage's wear wave;
 - the component of the accumulated wear near the sleeper pitch (0.58-0.6 m, Fig. 22).
 
-``--growth`` also prints, from the first passage, the passages_per_step n at which 30 simulated
+``--after P ...`` adds the surface and the load after simulated passages P (e.g. the same number
+of real passages in runs of different ``passages_per_step``). ``--growth`` also prints, from the
+first passage, the passages_per_step n at which 30 simulated
 passages take the load amplitude to 1/6 (linear feedback, see docs/validation.md).
 """
 
@@ -94,12 +96,19 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("runs", nargs="+", type=Path)
     ap.add_argument("--growth", action="store_true", help="the n for the paper's 1/6")
+    ap.add_argument(
+        "--after",
+        type=int,
+        nargs="*",
+        default=[],
+        help="also print the surface and the load after these simulated passages",
+    )
     a = ap.parse_args()
     for run in a.runs:
-        report(run, a.growth)
+        report(run, a.growth, tuple(a.after))
 
 
-def report(run: Path, growth: bool) -> None:
+def report(run: Path, growth: bool, after: tuple[int, ...] = ()) -> None:
     ds = load(run)
     sc = json.loads(ds.attrs["scenario"])
     z0, z1 = float(ds.attrs["wear_zone_start"]), float(ds.attrs["wear_zone_end"])
@@ -161,7 +170,7 @@ def report(run: Path, growth: bool) -> None:
         c0 = harmonic(_across(r0[r], w[k]), x, lam)
         rows = [("initial", r0[r])]
         acc = np.cumsum(s["rail_wear"][:, r], 0)  # the rail after each passage
-        for q in (1, 10, 20, 30, passages[-1]):
+        for q in sorted({1, 10, 20, 30, *after, passages[-1]}):
             if q in passages and q not in [p for p, _ in rows]:
                 rows.append((q, r0[r] + acc[passages.index(q)]))
         for q, surf in rows:
@@ -205,7 +214,7 @@ def report(run: Path, growth: bool) -> None:
             m = win & np.isfinite(v) & (v > 0)
             amp[q, name] = (float(v[m].max() - v[m].min()), abs(harmonic(v[m], zx[m], lam)))
     p0 = passages[0]
-    for q in sorted({p0, *(p for p in (10, 20, 30) if p in passages), passages[-1]}):
+    for q in sorted({p0, *(p for p in (10, 20, 30, *after) if p in passages), passages[-1]}):
         parts = []
         for name in windows:
             a, a0 = amp[q, name], amp[p0, name]

@@ -247,14 +247,14 @@ def _transfer(ds, wheel_from, wheel_to, j):
 
 
 GAP_SINGLE = (
-    "measured by helper growth-3 (one cosine on each rail, 1.2 mm grid): wheels 1, 3, 4 and rail "
-    "1 agree, wheel 2 (leading, low rail) does not: +2.31e-5 vs -2.61e-5 +- 0.61e-5 a passage "
-    "(rail 2: +0.82e-5 vs -3.39e-5 +- 0.68e-5), as with the cosine on both rails (+2.29e-5): "
-    "the cross-rail response is small (wheel 1 per unit of the low rail's cosine -6.0e-7, "
-    "wheel 2 per unit of the high rail's -4.6e-8), not the cause; nor the other bands (seed 1's "
-    "eight band cosines alone: -3.28e-5); wheel 2's single-cosine gain changes sign inside the "
-    "band (Re H -2.8e-5 at 22.4 mm, +2.3e-5 at 25.1 mm), superposition of two holds to 4 %: "
-    "likely the gain varies within the band faster than sampled (docs/validation.md)"
+    "measured (one cosine on each rail, 1.2 mm grid): wheels 1, 3, 4 and rail 1 agree, wheel 2 "
+    "(leading, low rail) does not: +2.31e-5 vs -2.61e-5 +- 0.61e-5 a passage (rail 2: +0.82e-5 "
+    "vs -3.39e-5 +- 0.68e-5). Not the other rail (cross-rail response <= 3 %), not the other "
+    "bands; at seed 1's own eight band wavenumbers wheel 2's gain Re H changes sign from one to "
+    "the next (+2.5 ... -4.1e-5, 796-979 Hz) and their superposition gives the band: -3.05e-5 vs "
+    "-3.28e-5 measured (wheel 4: -1.326e-5 vs -1.323e-5). So the centre cosine is not the band's "
+    "rate for wheel 2 on this 0.25 m zone (the band's cosines are not resolved); why its gain is "
+    "so irregular is not identified (docs/validation.md)"
 )
 
 
