@@ -16,6 +16,7 @@ A run can be stopped and continued:
 
 from __future__ import annotations
 
+import contextlib
 import json
 import time
 from pathlib import Path
@@ -271,12 +272,19 @@ def gather(run_dir: Path, ck: Checkpoint, sc: Scenario, interrupted: bool) -> xr
     """The evolution Dataset of the passages a run directory holds (its checkpoint's files)."""
     from railcorr.evolution import PER_PASSAGE, evolution_dataset
 
-    parts = []
-    for rel, _ in ck.files:
-        with xr.open_dataset(run_dir / rel, engine="h5netcdf") as p:
+    # The passages' files stay open and are read lazily without caching (cache=False): the
+    # concatenation then reads each variable of all passages only while it is copied into the
+    # result, so the peak memory is the result plus one variable's passages, not twice the
+    # result (30 passages of jin2006-evolution: 1.84 GB before).
+    with contextlib.ExitStack() as files:
+        parts = []
+        for rel, _ in ck.files:
+            p = files.enter_context(
+                xr.open_dataset(run_dir / rel, engine="h5netcdf", cache=False)
+            )
             keep = [v for v in (*PER_PASSAGE, "wheelset_distance") if v in p]
-            parts.append(p[keep].load().assign_attrs(p.attrs))
-    return evolution_dataset(parts, sc, interrupted=interrupted)
+            parts.append(p[keep].assign_attrs(p.attrs))
+        return evolution_dataset(parts, sc, interrupted=interrupted).load()
 
 
 def _evolution(sc, run_dir, ck, resuming, console, options, table, stop) -> xr.Dataset:
