@@ -521,30 +521,10 @@ impl PairConvolver {
         c.forward_data();
         // per pair (k, -k): Px(k) = (Z(k) + conj Z(-k))/2, Py(k) = (Z(k) - conj Z(-k))/(2i),
         // and at -k their conjugates (px, py real); both outputs from the two inputs, in place
-        let half = Complex64::new(0.5, 0.0);
-        let mhalf_i = Complex64::new(0.0, -0.5);
-        let iu = Complex64::new(0.0, 1.0);
-        if let Some([r11, r12, r22]) = &self.real {
-            // real, even spectra: the outputs at -k are the conjugates of those at k
-            for k in 0..c.buf_t.len() {
-                let nk = self.neg[k];
-                if nk < k {
-                    continue;
-                }
-                let (zk, zn) = (c.buf_t[k], c.buf_t[nk]);
-                let fx = (zk + zn.conj()) * half;
-                let fy = (zk - zn.conj()) * mhalf_i;
-                let u = fx * r11[k] + fy * r12[k];
-                let v = fx * r12[k] + fy * r22[k];
-                c.buf_t[k] = u + iu * v;
-                if nk != k {
-                    c.buf_t[nk] = u.conj() + iu * v.conj();
-                }
-            }
-        } else {
-            multiply_complex([&self.s11, &self.s12, &self.s22], &self.neg, &mut c.buf_t);
+        match &self.real {
+            Some([r11, r12, r22]) => multiply_real([r11, r12, r22], &self.neg, &mut c.buf_t),
+            None => multiply_complex([&self.s11, &self.s12, &self.s22], &self.neg, &mut c.buf_t),
         }
-        let c = &mut self.c;
         c.inverse_data();
         for j in 0..ny {
             let o = off + j * stride;
@@ -559,6 +539,31 @@ impl PairConvolver {
     /// Points of the padded grid (the FFT's size).
     pub fn points(&self) -> usize {
         self.c.px * self.c.py
+    }
+}
+
+/// The spectral 2 x 2 product with real, even spectra (kernels symmetric about the origin):
+/// per pair (k, -k), from `Z = F(vx + i vy)` to `F(ux + i uy)`, in place; the outputs at -k are
+/// the conjugates of those at k.
+fn multiply_real(r: [&[f64]; 3], neg: &[usize], buf_t: &mut [Complex64]) {
+    let [r11, r12, r22] = r;
+    let half = Complex64::new(0.5, 0.0);
+    let mhalf_i = Complex64::new(0.0, -0.5);
+    let iu = Complex64::new(0.0, 1.0);
+    for k in 0..buf_t.len() {
+        let nk = neg[k];
+        if nk < k {
+            continue;
+        }
+        let (zk, zn) = (buf_t[k], buf_t[nk]);
+        let fx = (zk + zn.conj()) * half;
+        let fy = (zk - zn.conj()) * mhalf_i;
+        let u = fx * r11[k] + fy * r12[k];
+        let v = fx * r12[k] + fy * r22[k];
+        buf_t[k] = u + iu * v;
+        if nk != k {
+            buf_t[nk] = u.conj() + iu * v.conj();
+        }
     }
 }
 

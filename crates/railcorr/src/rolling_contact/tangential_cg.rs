@@ -111,8 +111,6 @@ pub struct CgWorkspace {
     tx: Vec<f64>,
     ty: Vec<f64>,
     mu: Vec<f64>,
-    ox: Vec<f64>,
-    oy: Vec<f64>,
     wx: Vec<f64>,
     wy: Vec<f64>,
     /// The elements in contact (pn > 0) of the present solve: the loops of the iterations
@@ -137,8 +135,6 @@ impl CgWorkspace {
             tx: z(),
             ty: z(),
             mu: z(),
-            ox: z(),
-            oy: z(),
             wx: z(),
             wy: z(),
             active: Vec::with_capacity(n),
@@ -274,9 +270,7 @@ pub fn solve_tangential_cg(
     // once, the iterations then write on the contact elements only)
     ws.active.clear();
     ws.active.extend((0..n).filter(|&e| pn[e] > 0.0));
-    for v in [
-        &mut ws.dx, &mut ws.dy, &mut ws.wx, &mut ws.wy, &mut ws.ex, &mut ws.ey,
-    ] {
+    for v in [&mut ws.dx, &mut ws.dy, &mut ws.wx, &mut ws.wy] {
         v.iter_mut().for_each(|x| *x = 0.0);
     }
     if scale <= 0.0 {
@@ -331,8 +325,6 @@ pub fn solve_tangential_cg(
             tx,
             ty,
             mu,
-            ox,
-            oy,
             wx,
             wy,
             active,
@@ -420,8 +412,6 @@ pub fn solve_tangential_cg(
         }
         // ---- the step, back onto the circles, new slip elements ----
         for &e in active {
-            ox[e] = px[e];
-            oy[e] = py[e];
             let (mut ux, mut uy) = (px[e] + ex[e], py[e] + ey[e]);
             let t = ux.hypot(uy);
             let g = bound[e];
