@@ -23,8 +23,8 @@ use crate::excitation::Excitation;
 use crate::passage::{Passage, PassageError, PassageOptions, PassageRecord, RunState};
 use crate::rail_surface::RailSurface;
 use crate::wear_zone::{
-    patch_queues, patch_tracks, PatchQueue, PatchTrack, WearLoop, WearParams, ZoneQueue,
-    ZoneRecord, PATCHES,
+    patch_queues, patch_tracks, PatchQueue, PatchTrack, WearLoop, WearParams, WearShared,
+    ZoneQueue, ZoneRecord, PATCHES,
 };
 use crate::Scenario;
 use std::sync::Arc;
@@ -44,11 +44,10 @@ pub struct EvolutionOptions {
     pub passage: PassageOptions,
     /// Distance the trailing wheelset runs past the zone end before a passage stops, m.
     pub after_zone: f64,
-    /// Integration steps per batch of the wear loop (None: those of `BATCH_ELEMENTS` rolling
-    /// steps): the crossings queued by the dynamics over a batch are solved together, the
-    /// patches in parallel, while the dynamics run the next batch. Numerics only: the results
-    /// are bitwise the same for any batch (`crate::wear_zone`); at most a quarter of the
-    /// wheelbase of travel.
+    /// Integration steps per stretch of the dynamics between two hand-overs of the queued
+    /// crossings to the solving tasks (None: those of `BATCH_ELEMENTS` rolling steps;
+    /// `crate::wear_zone::WearLoop`). Numerics only: the results are bitwise the same for any
+    /// stretch (`crate::wear_zone`); at most a quarter of the wheelbase of travel.
     pub batch_steps: Option<usize>,
 }
 
@@ -172,8 +171,9 @@ impl Evolution {
             geo.flange_zone_y,
         )?;
         let n = grid.len();
-        // A batch of at most a quarter wheelbase of travel: what a trailing wheel reads of the
-        // leading wheel's wear lies a wheelbase behind it, deposited long before (two batches).
+        // Stretches of at most a quarter wheelbase of travel, so that the solving tasks are fed
+        // often (what a trailing wheel reads of the leading wheel's wear is a wheelbase behind
+        // it; `WearLoop` hands it over only once that is deposited).
         let dt = passage.zhai.dt;
         let v = passage.system.speed;
         let max_steps = ((0.5 * lt / (v * dt)).floor() as usize).max(1);
@@ -262,53 +262,52 @@ impl Evolution {
         let dyn0 = if reused { rs.record.seconds } else { 0.0 };
         let last = rs.last_step();
         let mut queue = ZoneQueue::new(&self.params, &mut self.queues, dt);
-        let mut wl = WearLoop::new(
+        let shared = WearShared::new(
             &self.params,
             &self.excitation,
             &self.surface,
-            &mut self.patches,
             &mut self.contrib,
         );
+        let mut wl = WearLoop::new(&shared, &mut self.patches);
         let passage = &mut self.passage;
+        let batch_steps = self.batch_steps;
+        let mut result = Ok(());
         if !rs.record.interrupted {
             // A patch that cannot be solved stops the run at the next progress call.
             let failed = wl.failed.clone();
             let mut check = |f: f64, s: f64| {
                 !failed.load(std::sync::atomic::Ordering::Relaxed) && progress(f, s)
             };
-            // The pipeline: the dynamics of batch n + 1 (this thread) queue their crossings
-            // while the crossings of batch n are solved on rayon's threads; then batch n is
-            // recorded and deposited, and batch n + 1 handed over.
-            let mut pending = 0;
-            loop {
-                let until = (rs.step + self.batch_steps).min(last);
-                let more = rs.step < last;
-                let stopped = rayon::in_place_scope(|scope| {
-                    if pending > 0 {
-                        let wl = &mut wl;
-                        scope.spawn(move |_| wl.solve_batch());
+            // The stream: the dynamics (this thread) queue their crossings stretch by
+            // stretch; between stretches the patches' queued crossings are handed to tasks on
+            // rayon's threads, which solve them while the dynamics go on (`WearLoop`).
+            result = rayon::in_place_scope(|scope| {
+                let mut stopped = false;
+                while rs.step < last && !stopped {
+                    let until = (rs.step + batch_steps).min(last);
+                    stopped = passage.advance(&mut rs, until, &mut check, &mut queue)?;
+                    wl.pump(scope, &mut queue, false);
+                    if wl.failed.load(std::sync::atomic::Ordering::Relaxed) {
+                        stopped = true;
                     }
-                    if more {
-                        passage.advance(&mut rs, until, &mut check, &mut queue)
-                    } else {
-                        Ok(false)
-                    }
-                })?;
-                wl.finish_batch();
-                if !more || stopped || wl.failed.load(std::sync::atomic::Ordering::Relaxed) {
-                    break;
                 }
-                pending = wl.take_batch(&mut queue);
-            }
+                if !stopped {
+                    wl.pump(scope, &mut queue, true);
+                }
+                Ok::<(), PassageError>(())
+            });
         }
-        if let Some(e) = wl.error() {
-            return Err(PassageError::new(e));
-        }
+        let failure = wl.error();
         let zone = std::mem::take(&mut wl.record);
-        let (dropped, solves, wear_seconds) = (wl.dropped, wl.solves(), wl.solve_seconds());
+        let (dropped, solves, wear_seconds) = (wl.dropped(), wl.solves(), wl.solve_seconds());
         let starts = wl.starts();
         let iterations = wl.iterations();
         drop(wl);
+        shared.into_fields(&mut self.contrib);
+        result?;
+        if let Some(e) = failure {
+            return Err(PassageError::new(e));
+        }
         let grid = &self.surface.grid;
         let rho = self.params.density;
         let mut wear_by_wheel = Vec::with_capacity(4);
@@ -568,11 +567,11 @@ mod tests {
 
     #[test]
     fn the_wear_is_bitwise_the_same_on_one_and_two_threads_and_any_batch() {
-        // The patches of a batch are solved in parallel and deposited in a fixed order, and
-        // nothing a patch or the dynamics read depends on the batch (module doc of
-        // `crate::wear_zone`): one thread with the default batch (144 steps), two threads with
-        // it, and two threads solving after every integration step (the loop before batching)
-        // give the same bits.
+        // The patches are solved by tasks as the dynamics queue their crossings, each patch's
+        // wear deposited in the order of its steps, and nothing a patch or the dynamics read
+        // depends on when a task runs (module doc of `crate::wear_zone`): one thread with the
+        // default stretch (144 steps), two threads with it, and two threads handing over after
+        // every integration step give the same bits.
         let (sc, opts) = small("");
         let run = |threads: usize, batch: Option<usize>| {
             let pool = rayon::ThreadPoolBuilder::new()

@@ -74,31 +74,6 @@ pub struct PatchGap {
     pub cos_local: Vec<f64>,
 }
 
-/// Solves `(q(y) - q_c) . T = t` for the profile point q(y) = (y, z(y)) with the unit tangent
-/// T = (cos th, sin th) at the contact q_c, by Newton in y from the linear guess; returns the
-/// point's normal distance from the tangent `(q - q_c) . N`, N = (-sin th, cos th) (z down:
-/// positive below the tangent), its y and its slope, or None outside the profile.
-fn along_tangent(p: &Profile, yc: f64, zc: f64, th: f64, t: f64) -> Option<(f64, f64, f64)> {
-    let (sn, cs) = th.sin_cos();
-    let mut y = yc + t * cs;
-    for _ in 0..30 {
-        let q = p.at_y(y)?;
-        let f = (y - yc) * cs + (q.z - zc) * sn - t;
-        let d = cs + q.slope * sn;
-        if d.abs() < 1e-6 {
-            return None;
-        }
-        let step = f / d;
-        y -= step;
-        if step.abs() < 1e-12 {
-            let q = p.at_y(y)?;
-            return Some((-(y - yc) * sn + (q.z - zc) * cs, y, q.slope));
-        }
-    }
-    let q = p.at_y(y)?;
-    Some((-(y - yc) * sn + (q.z - zc) * cs, y, q.slope))
-}
-
 impl PatchGap {
     /// For the wheel profile and the PLACED rail profile (after inclination,
     /// `WheelsetGeometry::rail_profile`), on a contact grid centred on the contact point.
@@ -134,20 +109,37 @@ impl PatchGap {
         let Some(wc) = self.wheel.at_y(place.wheel_y) else {
             return false;
         };
+        let (Some(sr0), Some(sw0)) = (
+            self.rail.arc_at_y(place.rail_y),
+            self.wheel.arc_at_y(place.wheel_y),
+        ) else {
+            return false;
+        };
         let th_r = rc.slope.atan();
         let th_w = wc.slope.atan();
         // Grid +y along the profile's increasing y on the right rail, decreasing on the left.
         let sigma = if place.side == 1 { 1.0 } else { -1.0 };
         let kx = place.contact_angle.cos() / place.rolling_radius;
+        // Each column's profile points by Newton along the contact tangent, started from the
+        // neighbouring column's (the arc length advances about as the tangent coordinate).
+        let (mut sr, mut sw, mut t_prev) = (sr0, sw0, 0.0);
         for j in 0..g.ny {
             let t = sigma * g.y(j);
-            let r = along_tangent(&self.rail, place.rail_y, rc.z, th_r, t);
-            let w = along_tangent(&self.wheel, place.wheel_y, wc.z, th_w, t);
+            let r = self
+                .rail
+                .along_tangent((place.rail_y, rc.z), th_r, t, sr + (t - t_prev));
+            let w = self
+                .wheel
+                .along_tangent((place.wheel_y, wc.z), th_w, t, sw + (t - t_prev));
+            if let (Some(r), Some(w)) = (r, w) {
+                (sr, sw, t_prev) = (r.s, w.s, t);
+            }
             let row = &mut self.gap[j * g.nx..(j + 1) * g.nx];
             let own_zone = |u: f64| (u < self.flange_zone_y) == (place.zone == 1);
             match (r, w) {
-                (Some((nr, yr, slope)), Some((nw, u, _))) if own_zone(u) => {
-                    let th = slope.atan();
+                (Some(r), Some(w)) if own_zone(w.y) => {
+                    let (nr, yr, nw) = (r.normal, r.y, w.normal);
+                    let th = r.slope.atan();
                     let obl = 1.0 / (th - th_r).cos();
                     self.rail_y[j] = yr;
                     self.obliquity[j] = obl;

@@ -67,6 +67,18 @@ pub struct ProfilePoint {
     pub curvature: f64,
 }
 
+/// A point of a profile found along a tangent line ([`Profile::along_tangent`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TangentPoint {
+    /// Normal distance from the line, m (z down: positive below it).
+    pub normal: f64,
+    /// Lateral coordinate, m, and slope dz/dy (-).
+    pub y: f64,
+    pub slope: f64,
+    /// Spline (arc-length) parameter, m.
+    pub s: f64,
+}
+
 /// A wheel or rail profile: points (m) and their interpolating parametric cubic spline.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Profile {
@@ -462,6 +474,17 @@ impl Profile {
     /// The point at lateral coordinate `y` (m), or None outside the profile: solves y(s) = y on
     /// the knot interval holding y (Newton safeguarded by bisection).
     pub fn at_y(&self, y: f64) -> Option<ProfilePoint> {
+        self.locate_y(y).map(|(_, e)| self.point_from(e))
+    }
+
+    /// The arc-length parameter (m) of the point at lateral coordinate `y`, or None outside
+    /// the profile.
+    pub fn arc_at_y(&self, y: f64) -> Option<f64> {
+        self.locate_y(y).map(|(s, _)| s)
+    }
+
+    /// The spline parameter s and the spline values at lateral coordinate y (see `at_y`).
+    fn locate_y(&self, y: f64) -> Option<(f64, [f64; 6])> {
         let n = self.y.len();
         if !(y >= self.y[0] && y <= self.y[n - 1]) {
             return None;
@@ -491,7 +514,73 @@ impl Profile {
             s = next;
             e = self.seg_eval(i, s);
         }
-        Some(self.point_from(e))
+        Some((s, e))
+    }
+
+    /// The knot interval holding arc-length parameter s (clamped to the profile), starting the
+    /// search at interval `i` (the previous one: the solves along a patch move little).
+    fn segment_near(&self, mut i: usize, s: f64) -> usize {
+        let last = self.s.len() - 2;
+        i = i.min(last);
+        while i > 0 && s < self.s[i] {
+            i -= 1;
+        }
+        while i < last && s > self.s[i + 1] {
+            i += 1;
+        }
+        i
+    }
+
+    /// The point of the profile at tangential distance `t` (m) along the line through the
+    /// profile point `(yc, zc)` with unit tangent `(cos th, sin th)`: solves
+    /// `(q(s) - q_c) . T = t` for the spline parameter s by Newton's method from `s_guess`
+    /// (m; e.g. the solution of a neighbouring t). Returns the point's normal distance from
+    /// the line `(q - q_c) . N`, N = (-sin th, cos th) (z down: positive below it), its y, its
+    /// slope dz/dy and its parameter s; None when the point lies beyond the profile's ends or
+    /// the profile runs along the normal there. The parameter is the arc length of the
+    /// spline, so `dF/ds = q'(s) . T` is the cosine between the two tangents: one Newton
+    /// iteration per digit pair, no inner solve for y (`crate::patch_gap`, issue 10).
+    pub fn along_tangent(
+        &self,
+        (yc, zc): (f64, f64),
+        th: f64,
+        t: f64,
+        s_guess: f64,
+    ) -> Option<TangentPoint> {
+        let (sn, cs) = th.sin_cos();
+        let end = self.arc_length();
+        let mut s = s_guess.clamp(0.0, end);
+        let mut i = self.segment_near(self.s.partition_point(|v| *v < s).saturating_sub(1), s);
+        let mut e = self.seg_eval(i, s);
+        for _ in 0..30 {
+            let f = (e[0] - yc) * cs + (e[3] - zc) * sn - t;
+            let d = e[1] * cs + e[4] * sn;
+            if d.abs() < 1e-6 * e[1].hypot(e[4]) {
+                return None;
+            }
+            let step = f / d;
+            let next = s - step;
+            if !(0.0..=end).contains(&next) {
+                // the root lies beyond an end (F is monotone near it: the tangents agree)
+                if s == 0.0 || s == end {
+                    return None;
+                }
+                s = next.clamp(0.0, end);
+            } else {
+                s = next;
+            }
+            i = self.segment_near(i, s);
+            e = self.seg_eval(i, s);
+            if step.abs() < 1e-12 {
+                break;
+            }
+        }
+        Some(TangentPoint {
+            normal: -(e[0] - yc) * sn + (e[3] - zc) * cs,
+            y: e[0],
+            slope: e[4] / e[1],
+            s,
+        })
     }
 
     /// A wheel's flange height, m: the largest `z` (radius above the tape circle), refined on the

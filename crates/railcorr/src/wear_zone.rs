@@ -23,15 +23,15 @@
 //! solution at the same inputs is taken as the previous step (the wheel has been rolling with
 //! these tractions), then the transient steps follow; an unloaded patch ends its sequence.
 //!
-//! Parallel, in batches: the dynamics queue the crossings ([`ZoneQueue`]); every batch of
-//! integration steps (`EvolutionOptions::batch_steps`), the queued crossings of all patches are
-//! solved together, each patch's in order on one thread, the patches in parallel, while the
-//! dynamics run on to the next batch (`crate::evolution`); the wear is deposited afterwards in
-//! a fixed order (wheel, patch, step, element). Nothing read by the dynamics or by another
-//! patch depends on the batch: the dynamics read the surface at the passage's start, and a
-//! trailing wheel reads the leading wheel's wear a wheelbase (2.5 m) behind it, deposited long
-//! before; so the results are bitwise the same on any thread count and any batch length (a
-//! test checks both).
+//! Parallel, as a stream: the dynamics queue the crossings ([`ZoneQueue`]); between stretches
+//! of integration steps (`EvolutionOptions::batch_steps`) each patch's queued crossings are
+//! handed to a task on rayon's threads, which solves them in order while the dynamics and the
+//! other patches' tasks go on; a finished task's wear is deposited into the patch's own field
+//! in the order of its steps ([`WearLoop`]). Nothing read by the dynamics or by another patch
+//! depends on when a task runs: the dynamics read the surface at the passage's start, and a
+//! trailing wheel reads the leading wheel's wear a wheelbase (2.5 m) behind it, handed over
+//! only once every leading step within reach of it is deposited; so the results are bitwise
+//! the same on any thread count and any stretch length (a test checks both).
 
 use crate::coupled::{CoupledState, CoupledWork, PatchReport};
 use crate::excitation::Excitation;
@@ -44,7 +44,7 @@ use crate::rolling_contact::{
     NormalCondition, Settings,
 };
 use crate::Scenario;
-use rayon::prelude::*;
+use std::sync::RwLock;
 
 crate::error::input_error!(
     /// A wear computation that cannot be set up or that failed.
@@ -316,12 +316,12 @@ impl PatchTrack {
 
     /// Solves the batch's steps in order; fills `out` (one entry per job: stick, slip, contact
     /// areas, work, other work) and the deposits.
-    fn run_jobs(
+    fn run_jobs<W: WearSource + ?Sized>(
         &mut self,
         params: &WearParams,
         excitation: &Excitation,
         surface: &SurfaceGrid,
-        wear: &[&[f64]],
+        wear: &W,
     ) {
         let t0 = std::time::Instant::now();
         let mut out = std::mem::take(&mut self.out);
@@ -336,7 +336,7 @@ impl PatchTrack {
                 out.push([0.0; 5]);
                 continue;
             }
-            if !self.gap.fill(&job.place, excitation, surface, wear) {
+            if !wear.with(|w| self.gap.fill(&job.place, excitation, surface, w)) {
                 self.has_prev = false;
                 out.push([0.0; 5]);
                 continue;
@@ -516,60 +516,148 @@ impl PassageObserver for ZoneQueue<'_> {
     }
 }
 
-/// The solving side of the wear loop of one passage: takes the queued crossings in batches
-/// ([`WearLoop::take_batch`]), solves each patch's batch in order on rayon's threads
-/// ([`WearLoop::solve_batch`], one patch whole on one thread, the patches in parallel) and
-/// records and deposits their wear in a fixed order ([`WearLoop::finish_batch`]: wheel,
-/// patch, rolling step, element): bitwise the same on any thread count and any batch length
-/// (each patch deposits into its own field, in the order of its steps; what a patch reads of
-/// another's wear is metres behind it, long deposited: docs/model.md, "Wear").
-pub struct WearLoop<'a> {
+/// The rail surface a wheel's gap reads (`crate::patch_gap`, the wear fields summed in the
+/// order given): lent per solve, so that a field another thread deposits into is locked only
+/// while a gap is built.
+pub trait WearSource {
+    fn with<R>(&self, f: impl FnOnce(&[&[f64]]) -> R) -> R;
+}
+
+impl WearSource for [&[f64]] {
+    fn with<R>(&self, f: impl FnOnce(&[&[f64]]) -> R) -> R {
+        f(self)
+    }
+}
+
+/// A trailing wheel's surface: the leading wheel's two patches' wear of this passage (being
+/// deposited while the trailing wheel is solved, metres ahead of what it reads) and the
+/// surface at the passage's start.
+struct LeadWear<'a> {
+    lead: [&'a RwLock<Vec<f64>>; 2],
+    base: &'a [f64],
+}
+
+impl WearSource for LeadWear<'_> {
+    fn with<R>(&self, f: impl FnOnce(&[&[f64]]) -> R) -> R {
+        let (a, b) = (
+            self.lead[0].read().unwrap_or_else(|e| e.into_inner()),
+            self.lead[1].read().unwrap_or_else(|e| e.into_inner()),
+        );
+        f(&[&a[..], &b[..], self.base])
+    }
+}
+
+/// What the solving tasks of one passage share: the constants, the surface at the passage's
+/// start, and each patch's wear of this passage (p = 2 wheel + patch, normal depth on the
+/// surface grid), written by the thread that collects the patch's solves, read by the
+/// trailing wheel's tasks.
+pub struct WearShared<'a> {
     params: &'a WearParams,
     excitation: &'a Excitation,
-    /// The surface at the start of the passage.
     base: &'a RailSurface,
-    patches: &'a mut [PatchTrack],
-    /// This passage's wear of each patch (p = 2 wheel + patch), normal depth on the grid.
-    pub contrib: &'a mut [Vec<f64>],
+    contrib: Vec<RwLock<Vec<f64>>>,
+}
+
+impl<'a> WearShared<'a> {
+    /// Takes the patches' wear fields (zeroed) for one passage; [`WearShared::into_fields`]
+    /// gives them back.
+    pub fn new(
+        params: &'a WearParams,
+        excitation: &'a Excitation,
+        base: &'a RailSurface,
+        contrib: &mut [Vec<f64>],
+    ) -> Self {
+        WearShared {
+            params,
+            excitation,
+            base,
+            contrib: contrib
+                .iter_mut()
+                .map(|c| {
+                    c.iter_mut().for_each(|v| *v = 0.0);
+                    RwLock::new(std::mem::take(c))
+                })
+                .collect(),
+        }
+    }
+
+    /// Puts this passage's wear fields back into `contrib`.
+    pub fn into_fields(self, contrib: &mut [Vec<f64>]) {
+        for (c, l) in contrib.iter_mut().zip(self.contrib) {
+            *c = l.into_inner().unwrap_or_else(|e| e.into_inner());
+        }
+    }
+}
+
+/// Most crossings one task solves before it returns them to be recorded (bounds the
+/// deposits held, keeps the other patches' work flowing).
+const TASK_JOBS: usize = 256;
+
+/// The solving side of the wear loop of one passage, as a stream: each patch's queued
+/// crossings are handed to one task at a time on rayon's threads ([`WearLoop::pump`], called
+/// by the dynamics' thread between stretches of integration steps); a finished task's results
+/// are recorded and its wear deposited into the patch's own field, in the order of the
+/// patch's steps. No barrier between patches: while one patch's task runs, the others' tasks
+/// and the dynamics go on (issue 10: the patches of a batch solved together, 5 on 2 threads,
+/// left a thread idle at the end of every batch). Bitwise the same on any thread count and any
+/// stretch length: each patch's sequence is its own, and a trailing wheel's crossings are
+/// handed over only once the leading wheel on the same rail has deposited every step whose
+/// wear lies within reach of them (`reach_k` rolling steps ahead: the two patches' lengths and
+/// the surface grid's interpolation), so that it reads the same surface whenever it runs.
+pub struct WearLoop<'a> {
+    shared: &'a WearShared<'a>,
+    /// Each patch's track while idle (None while a task has it).
+    tracks: Vec<Option<&'a mut PatchTrack>>,
+    /// The first rolling step of the crossings a task of the patch is solving.
+    in_flight: [Option<usize>; PATCHES],
+    done_tx: std::sync::mpsc::Sender<(usize, &'a mut PatchTrack)>,
+    done_rx: std::sync::mpsc::Receiver<(usize, &'a mut PatchTrack)>,
+    /// Rolling steps between a trailing wheel's crossing and the leading wheel's steps that
+    /// can still change what it reads.
+    reach_k: usize,
     pub record: ZoneRecord,
-    /// Volume that fell outside the surface grid, m^3 (0 unless the patch left the head).
-    pub dropped: f64,
+    /// Volume that fell outside the surface grid per patch, m^3 (0 unless the patch left the
+    /// head).
+    dropped: [f64; PATCHES],
     /// Set when a patch failed: the passage can stop (`crate::evolution` checks it).
     pub failed: std::sync::Arc<std::sync::atomic::AtomicBool>,
 }
 
 impl<'a> WearLoop<'a> {
     /// A loop for one passage.
-    pub fn new(
-        params: &'a WearParams,
-        excitation: &'a Excitation,
-        base: &'a RailSurface,
-        patches: &'a mut [PatchTrack],
-        contrib: &'a mut [Vec<f64>],
-    ) -> Self {
+    pub fn new(shared: &'a WearShared<'a>, patches: &'a mut [PatchTrack]) -> Self {
+        let params = shared.params;
         for p in patches.iter_mut() {
             p.reset(params);
         }
-        for c in contrib.iter_mut() {
-            c.iter_mut().for_each(|v| *v = 0.0);
-        }
+        let g = params.grid;
+        let sg = &shared.base.grid;
+        // a leading step k deposits within x_k + g.x(i) and one surface cell of it; a
+        // trailing crossing at x reads within x + g.x(i) and one surface cell
+        let reach = g.nx as f64 * g.dx + 4.0 * sg.dx;
+        let (done_tx, done_rx) = std::sync::mpsc::channel();
         WearLoop {
             record: ZoneRecord::new(params),
-            params,
-            excitation,
-            base,
-            patches,
-            contrib,
-            dropped: 0.0,
+            shared,
+            tracks: patches.iter_mut().map(Some).collect(),
+            in_flight: [None; PATCHES],
+            done_tx,
+            done_rx,
+            reach_k: (reach / g.dx).ceil() as usize + 1,
+            dropped: [0.0; PATCHES],
             failed: Default::default(),
         }
     }
 
+    fn all_tracks(&self) -> impl Iterator<Item = &PatchTrack> {
+        self.tracks.iter().flatten().map(|t| &**t)
+    }
+
     /// The first error of a patch, as one line naming the contact grid settings.
     pub fn error(&self) -> Option<String> {
-        self.patches.iter().find_map(|p| {
+        self.all_tracks().find_map(|p| {
             p.error.as_ref().map(|e| {
-                let g = self.params.grid;
+                let g = self.shared.params.grid;
                 format!(
                     "contact.grid_nx = {}, contact.grid_ny = {}, contact.grid_dx = {} m, contact.grid_dy = {} m: the wear-zone contact of wheel {} does not fit ({e}); enlarge grid_nx/grid_ny (3 to 1024) or the element size",
                     g.nx, g.ny, g.dx, g.dy, p.wheel + 1
@@ -580,96 +668,171 @@ impl<'a> WearLoop<'a> {
 
     /// Solves made (transient steps).
     pub fn solves(&self) -> usize {
-        self.patches.iter().map(|p| p.solves).sum()
+        self.all_tracks().map(|p| p.solves).sum()
     }
 
     /// Sequences started from a steady solution (zone entry, a patch coming into contact).
     pub fn starts(&self) -> usize {
-        self.patches.iter().map(|p| p.starts).sum()
+        self.all_tracks().map(|p| p.starts).sum()
     }
 
     /// Iterations of the transient solves: normal, tangential (summed).
     pub fn iterations(&self) -> [usize; 2] {
-        self.patches.iter().fold([0; 2], |a, p| {
+        self.all_tracks().fold([0; 2], |a, p| {
             [a[0] + p.iterations[0], a[1] + p.iterations[1]]
         })
     }
 
     /// Wall time of the solves summed over the patches (= over the threads), s.
     pub fn solve_seconds(&self) -> f64 {
-        self.patches.iter().map(|p| p.seconds).sum()
+        self.all_tracks().map(|p| p.seconds).sum()
     }
 
-    /// Moves the crossings queued so far into the batch (the previous batch must be finished);
-    /// returns their number.
-    pub fn take_batch(&mut self, queue: &mut ZoneQueue) -> usize {
-        let mut n = 0;
-        for (pt, q) in self.patches.iter_mut().zip(queue.queues.iter_mut()) {
-            debug_assert!(pt.jobs.is_empty());
-            std::mem::swap(&mut pt.jobs, &mut q.jobs);
-            n += pt.jobs.len();
+    /// Volume that fell outside the surface grid, m^3 (summed in the patches' order).
+    pub fn dropped(&self) -> f64 {
+        self.dropped.iter().sum()
+    }
+
+    /// Records a finished task's crossings and deposits their wear into the patch's field
+    /// (in the order of its steps).
+    fn collect(&mut self, p: usize, pt: &'a mut PatchTrack) {
+        let nk = self.record.nk;
+        let rec = &mut self.record;
+        for (job, r) in pt.jobs.iter().zip(&pt.out) {
+            let idx = p * nk + job.k;
+            rec.time[idx] = job.time;
+            rec.normal_load[idx] = job.load.max(0.0);
+            rec.creepage[3 * idx..3 * idx + 3].copy_from_slice(&job.creepage);
+            rec.rail_position[idx] = job.place.rail_y;
+            rec.stick_area[idx] = r[0];
+            rec.slip_area[idx] = r[1];
+            rec.contact_area[idx] = r[2];
+            rec.frictional_work[idx] = r[3];
+            rec.frictional_work_other[idx] = r[4];
         }
-        n
+        pt.jobs.clear();
+        pt.out.clear();
+        if !pt.deposits.is_empty() {
+            let grid = &self.shared.base.grid;
+            let mut field = self.shared.contrib[p]
+                .write()
+                .unwrap_or_else(|e| e.into_inner());
+            for &(s, y, v) in &pt.deposits {
+                self.dropped[p] += grid.deposit(&mut field, s, y, v);
+            }
+        }
+        pt.deposits.clear();
+        if pt.error.is_some() {
+            self.failed
+                .store(true, std::sync::atomic::Ordering::Relaxed);
+        }
+        self.in_flight[p] = None;
+        self.tracks[p] = Some(pt);
     }
 
-    /// Solves the batch: each patch's steps in order, the patches in parallel.
-    pub fn solve_batch(&mut self) {
-        let (params, exc, base) = (self.params, self.excitation, self.base);
-        let grid = &base.grid;
-        let contrib: &[Vec<f64>] = self.contrib;
-        // The surface each wheel reads: the passage's start, plus the leading wheel's wear of
-        // this passage for a trailing wheel (wheels 3, 4 after 1, 2 on the same rail).
-        let run = |(p, pt): (usize, &mut PatchTrack)| {
-            if pt.jobs.is_empty() {
-                pt.out.clear();
-                pt.deposits.clear();
+    /// The first rolling step of patch `p` whose wear is not yet deposited (None: the patch
+    /// will deposit no more in this passage).
+    fn frontier(&self, p: usize, queue: &ZoneQueue, dynamics_done: bool) -> Option<usize> {
+        let q = &queue.queues[p];
+        match (self.in_flight[p], q.jobs.first()) {
+            (Some(k), _) => Some(k),
+            (None, Some(job)) => Some(job.k),
+            (None, None) if dynamics_done => None,
+            (None, None) => Some(q.next_k),
+        }
+    }
+
+    /// Collects the finished tasks and hands each idle patch its crossings queued so far (a
+    /// trailing wheel's only as far as the leading wheel's wear is final for them), in the
+    /// patches' order; with `dynamics_done` (no more crossings come), waits until every
+    /// crossing is solved and collected. Returns at once when a patch failed.
+    pub fn pump<'s>(&mut self, scope: &rayon::Scope<'s>, queue: &mut ZoneQueue, dynamics_done: bool)
+    where
+        'a: 's,
+    {
+        loop {
+            while let Ok((p, pt)) = self.done_rx.try_recv() {
+                self.collect(p, pt);
+            }
+            if self.failed.load(std::sync::atomic::Ordering::Relaxed) {
                 return;
             }
-            let wheel = p / 2;
-            let rail = wheel % 2;
-            let base_f: &[f64] = &base.depth[rail];
-            if wheel >= 2 {
-                let lead = [&contrib[2 * rail][..], &contrib[2 * rail + 1][..], base_f];
-                pt.run_jobs(params, exc, grid, &lead);
-            } else {
-                pt.run_jobs(params, exc, grid, &[base_f]);
+            for p in 0..PATCHES {
+                if self.tracks[p].is_none() || queue.queues[p].jobs.is_empty() {
+                    continue;
+                }
+                let wheel = p / 2;
+                let rail = wheel % 2;
+                let limit = if wheel >= 2 {
+                    // the crossings the leading wheel's deposits cannot reach any more
+                    let f = [2 * rail, 2 * rail + 1]
+                        .map(|l| self.frontier(l, queue, dynamics_done))
+                        .into_iter()
+                        .flatten()
+                        .min();
+                    f.map(|k| k.saturating_sub(self.reach_k))
+                } else {
+                    None
+                };
+                let jobs = &mut queue.queues[p].jobs;
+                let n = jobs
+                    .iter()
+                    .take(TASK_JOBS)
+                    .take_while(|j| limit.is_none_or(|l| j.k < l))
+                    .count();
+                if n == 0 {
+                    continue;
+                }
+                let pt = self.tracks[p].take().expect("idle");
+                pt.jobs.clear();
+                pt.jobs.extend(jobs.drain(..n));
+                self.in_flight[p] = Some(pt.jobs[0].k);
+                let sh = self.shared;
+                let tx = self.done_tx.clone();
+                scope.spawn(move |_| {
+                    let base: &[f64] = &sh.base.depth[rail];
+                    let (params, exc, grid) = (sh.params, sh.excitation, &sh.base.grid);
+                    if wheel >= 2 {
+                        let lead = LeadWear {
+                            lead: [&sh.contrib[2 * rail], &sh.contrib[2 * rail + 1]],
+                            base,
+                        };
+                        pt.run_jobs(params, exc, grid, &lead);
+                    } else {
+                        pt.run_jobs(params, exc, grid, &[base][..]);
+                    }
+                    // the receiver lives until the passage's scope ends
+                    let _ = tx.send((p, pt));
+                });
             }
-        };
-        if self.patches.iter().filter(|p| !p.jobs.is_empty()).count() >= 2 {
-            self.patches.par_iter_mut().enumerate().for_each(run);
-        } else {
-            self.patches.iter_mut().enumerate().for_each(run);
+            let busy = self.in_flight.iter().any(|f| f.is_some());
+            let queued = queue.queues.iter().any(|q| !q.jobs.is_empty());
+            if !dynamics_done || !(busy || queued) {
+                return;
+            }
+            // every crossing is queued: wait for a task to finish, then hand over more
+            self.wait_one();
         }
     }
 
-    /// Records and deposits the solved batch in a fixed order; empties it.
-    pub fn finish_batch(&mut self) {
-        let nk = self.record.nk;
-        let grid = &self.base.grid;
-        for p in 0..PATCHES {
-            let pt = &mut self.patches[p];
-            for (job, r) in pt.jobs.iter().zip(&pt.out) {
-                let idx = p * nk + job.k;
-                let rec = &mut self.record;
-                rec.time[idx] = job.time;
-                rec.normal_load[idx] = job.load.max(0.0);
-                rec.creepage[3 * idx..3 * idx + 3].copy_from_slice(&job.creepage);
-                rec.rail_position[idx] = job.place.rail_y;
-                rec.stick_area[idx] = r[0];
-                rec.slip_area[idx] = r[1];
-                rec.contact_area[idx] = r[2];
-                rec.frictional_work[idx] = r[3];
-                rec.frictional_work_other[idx] = r[4];
+    /// Waits for a task to finish and collects it. On one of rayon's threads (a caller inside
+    /// `ThreadPool::install`) the pending tasks are run here meanwhile: a blocking wait there
+    /// could hold the only thread that would run them.
+    fn wait_one(&mut self) {
+        loop {
+            if let Ok((p, pt)) = self.done_rx.try_recv() {
+                self.collect(p, pt);
+                return;
             }
-            pt.jobs.clear();
-            pt.out.clear();
-            for &(s, y, v) in &pt.deposits {
-                self.dropped += grid.deposit(&mut self.contrib[p], s, y, v);
-            }
-            pt.deposits.clear();
-            if pt.error.is_some() {
-                self.failed
-                    .store(true, std::sync::atomic::Ordering::Relaxed);
+            match rayon::yield_now() {
+                Some(rayon::Yield::Executed) => continue,
+                // no task left to start: the ones running elsewhere will send
+                _ => {
+                    if let Ok((p, pt)) = self.done_rx.recv() {
+                        self.collect(p, pt);
+                    }
+                    return;
+                }
             }
         }
     }
@@ -747,7 +910,7 @@ mod tests {
                 creepage,
                 place: pl,
             });
-            pt.run_jobs(params, exc, &surf.grid, &[&surf.depth[1]]);
+            pt.run_jobs(params, exc, &surf.grid, &[&surf.depth[1][..]][..]);
             pt.jobs.clear();
             assert!(pt.error.is_none(), "{:?}", pt.error);
             for &(s, y, v) in &pt.deposits {

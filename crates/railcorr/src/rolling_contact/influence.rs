@@ -899,24 +899,32 @@ pub fn apply_pair_spans(
     }
 }
 
-/// A 2 x 2 tangential product `(A11 vx + A12 vy, A12 vx + A22 vy)` by the cheaper of the
-/// restricted direct product ([`apply_pair_spans`]) and the FFT pair ([`PairConvolver`]).
+/// A 2 x 2 tangential product `(A11 vx + A12 vy, A12 vx + A22 vy)` from given sources to given
+/// targets by the cheaper of the restricted direct product ([`apply_pair_spans`]) and the FFT
+/// pair on the bounding box of the sources and targets ([`WindowedPair`]; the whole grid when
+/// the targets are all of it). The transient step's product of the previous tractions by the
+/// shifted kernels, to the present contact area (issue 10: it was a whole-grid FFT per step).
 pub struct PairOperator {
     k: [Kernel; 3],
-    fft: PairConvolver,
-    /// Whole-grid FFT product cost in multiply-adds of the direct product.
-    fft_cost: f64,
+    fft: WindowedPair,
+    /// Cost of an FFT product per point and log2(points), in multiply-adds of the direct
+    /// product (`Settings::fft_cost`).
+    fft_cost_per_point_log: f64,
+    /// The union of sources and targets (work array).
+    both: RowSpans,
 }
 
 impl PairOperator {
-    pub fn new(k: [Kernel; 3], fft_cost: f64) -> Self {
+    pub fn new(k: [Kernel; 3], fft_cost_per_point_log: f64) -> Self {
         PairOperator {
-            fft: PairConvolver::new(&k[0], &k[1], &k[2]),
+            both: RowSpans::new(k[0].ny),
+            fft: WindowedPair::new(k.clone()),
             k,
-            fft_cost,
+            fft_cost_per_point_log,
         }
     }
-    /// `u = A v` on the targets `tgt` from the sources in `src` (v zero outside them).
+    /// `u = A v` on the targets `tgt` from the sources in `src` (v zero outside them); u is
+    /// written on the targets and may be written elsewhere.
     #[allow(clippy::too_many_arguments)]
     pub fn apply(
         &mut self,
@@ -927,7 +935,22 @@ impl PairOperator {
         src: &RowSpans,
         tgt: &RowSpans,
     ) {
-        if 1.5 * src.covered() as f64 * tgt.covered() as f64 <= self.fft_cost {
+        let direct = 1.5 * src.covered() as f64 * tgt.covered() as f64;
+        for j in 0..self.both.lo.len() {
+            let (a, b) = (&mut self.both.lo[j], &mut self.both.hi[j]);
+            (*a, *b) = (1, 0);
+            for s in [src, tgt] {
+                if s.lo[j] <= s.hi[j] {
+                    if *a > *b {
+                        (*a, *b) = (s.lo[j], s.hi[j]);
+                    } else {
+                        (*a, *b) = ((*a).min(s.lo[j]), (*b).max(s.hi[j]));
+                    }
+                }
+            }
+        }
+        let np = self.fft.set_window(&self.both) as f64;
+        if direct <= self.fft_cost_per_point_log * np * np.max(2.0).log2() {
             let k = &self.k;
             apply_pair_spans(&k[0], &k[1], &k[2], vx, vy, ux, uy, src, tgt);
         } else {

@@ -269,7 +269,10 @@ pub struct Settings {
     pub max_iter_tangential: usize,
     /// Grids with at least this many elements use FFT products for whole-grid products.
     pub fft_threshold: usize,
-    /// Compute the displacement differences u_x, u_y of the solution (4 extra products).
+    /// Compute the displacement differences u_x, u_y of the solution (4 extra products), and,
+    /// on the CG path, the normal displacement and the deformed distance on the whole grid;
+    /// false: those two only on the normal problem's targets (the contact area and the
+    /// elements below the approach), NaN elsewhere (the wear loop reads neither, issue 10).
     pub displacements: bool,
     /// Refuse a contact that reaches the edge of the potential contact area.
     pub check_edges: bool,
@@ -645,14 +648,6 @@ impl History {
     }
 }
 
-/// Cost of one whole-grid FFT product of the CG path in multiply-adds of the restricted
-/// direct product, for [`Settings::fft_cost`] per point and log2(points): the products pick
-/// the cheaper of the two.
-fn fft_cost(grid: &Grid, per_point_log: f64) -> f64 {
-    let np = (4 * grid.len()) as f64;
-    per_point_log * np * np.log2()
-}
-
 /// The rolling-contact solver of one patch: influence coefficients (computed once per grid and
 /// material), work arrays, and the cache of the kernels shifted by the rolling step.
 pub struct ContactSolver {
@@ -674,6 +669,8 @@ pub struct ContactSolver {
     shifted_pair: Option<(f64, PairOperator)>,
     src_prev: RowSpans,
     all_rows: RowSpans,
+    /// The row spans of the present contact area (the deferred shifted product's targets).
+    cur_rows: RowSpans,
     wx: Vec<f64>,
     wy: Vec<f64>,
     /// Dissimilar materials only (K != 0).
@@ -775,6 +772,7 @@ impl ContactSolver {
             shifted: None,
             shifted_pair: None,
             src_prev: RowSpans::new(grid.ny),
+            cur_rows: RowSpans::new(grid.ny),
             all_rows: {
                 let mut a = RowSpans::new(grid.ny);
                 a.set(grid.nx, |_| true);
@@ -929,37 +927,24 @@ impl ContactSolver {
                 }
             }
         }
-        // the previous displacement difference at each particle's previous position
+        // the previous displacement difference at each particle's previous position (CG path,
+        // identical materials: after the normal problem, on its contact area only)
+        let mut deferred: Option<f64> = None;
         if let Some(prev) = previous {
             let nnz_prev = prev.pressure.iter().filter(|p| **p > 0.0).count();
             match problem.motion {
                 Motion::Transient { rolling_step, .. } if self.pair0.is_some() => {
-                    // CG path: one pair product, restricted to the rows of the previous
-                    // tractions when cheaper than the FFT pair
-                    if !matches!(&self.shifted_pair, Some((s, _)) if *s == rolling_step) {
-                        let k = tangential_kernels(&g, &self.material, rolling_step);
-                        self.shifted_pair = Some((
+                    if self.coupling.is_none() {
+                        // identical materials: the slip is wanted on the present contact
+                        // area only, known after the normal problem (below)
+                        deferred = Some(rolling_step);
+                    } else {
+                        self.subtract_shifted_pair(
+                            &prev.traction_x,
+                            &prev.traction_y,
                             rolling_step,
-                            PairOperator::new(
-                                [k.c11, k.c12, k.c22],
-                                fft_cost(&g, self.settings.fft_cost),
-                            ),
-                        ));
-                    }
-                    let op = &mut self.shifted_pair.as_mut().expect("built above").1;
-                    let (tx, ty) = (&prev.traction_x, &prev.traction_y);
-                    self.src_prev.set(g.nx, |k| tx[k] != 0.0 || ty[k] != 0.0);
-                    op.apply(
-                        tx,
-                        ty,
-                        &mut self.wx,
-                        &mut self.wy,
-                        &self.src_prev,
-                        &self.all_rows,
-                    );
-                    for k in 0..n {
-                        self.base_x[k] -= self.wx[k];
-                        self.base_y[k] -= self.wy[k];
+                            None,
+                        );
                     }
                     if let Some(cp) = self.coupling.as_mut() {
                         // - A_t3(step) p'_n: the previous pressure's tangential displacement
@@ -1087,6 +1072,7 @@ impl ContactSolver {
                     &mut out.displacement_n,
                     self.settings.tol_normal,
                     self.settings.max_iter_normal,
+                    self.settings.displacements,
                 ),
                 None => solve_normal(
                     &mut self.op33,
@@ -1114,6 +1100,14 @@ impl ContactSolver {
                 self.check_edges(&out.pressure)?;
             }
             self.spans.update(&out.pressure, g.nx);
+            if let (Some(step), Some(prev)) = (deferred, previous) {
+                self.subtract_shifted_pair(
+                    &prev.traction_x,
+                    &prev.traction_y,
+                    step,
+                    Some(&out.pressure),
+                );
+            }
 
             // ---- tangential problem: S = base + C p ----
             for k in 0..n {
@@ -1410,6 +1404,57 @@ impl ContactSolver {
         Ok(())
     }
 
+    /// CG path, transient step: `base -= A(rolling_step) p'` (the previous tractions `tx, ty`
+    /// seen from each particle's previous position), by one pair product from the rows of the
+    /// previous tractions to the whole grid, or (`contact` = the present pressure) to the only
+    /// elements whose slip is read: the present contact area (the tangential problem) and the
+    /// elements whose particles carried a traction in the previous step (those that left the
+    /// contact in this one: their slip at the frictional work below), i.e. the previous
+    /// tractions' rows widened by the step towards the trailing edge.
+    fn subtract_shifted_pair(
+        &mut self,
+        tx: &[f64],
+        ty: &[f64],
+        rolling_step: f64,
+        contact: Option<&[f64]>,
+    ) {
+        let g = self.grid;
+        if !matches!(&self.shifted_pair, Some((s, _)) if *s == rolling_step) {
+            let k = tangential_kernels(&g, &self.material, rolling_step);
+            self.shifted_pair = Some((
+                rolling_step,
+                PairOperator::new([k.c11, k.c12, k.c22], self.settings.fft_cost),
+            ));
+        }
+        self.src_prev.set(g.nx, |k| tx[k] != 0.0 || ty[k] != 0.0);
+        if let Some(pn) = contact {
+            // a particle at i carried the traction of element i + step / dx (+ 1)
+            let back = (rolling_step / g.dx).floor() as usize + 1;
+            self.cur_rows.set(g.nx, |k| pn[k] > 0.0);
+            for j in 0..g.ny {
+                let (lo, hi) = (self.src_prev.lo[j], self.src_prev.hi[j]);
+                if lo <= hi {
+                    self.cur_rows.include(j, lo.saturating_sub(back));
+                    self.cur_rows.include(j, hi);
+                }
+            }
+        }
+        let tgt = if contact.is_some() {
+            &self.cur_rows
+        } else {
+            &self.all_rows
+        };
+        let op = &mut self.shifted_pair.as_mut().expect("built above").1;
+        op.apply(tx, ty, &mut self.wx, &mut self.wy, &self.src_prev, tgt);
+        for j in 0..g.ny {
+            // (an empty row's span lo > hi is an empty range)
+            for k in j * g.nx + tgt.lo[j]..=j * g.nx + tgt.hi[j] {
+                self.base_x[k] -= self.wx[k];
+                self.base_y[k] -= self.wy[k];
+            }
+        }
+    }
+
     fn totals(&self, out: &mut ContactSolution) {
         let g = self.grid;
         let area = g.dx * g.dy;
@@ -1583,6 +1628,7 @@ impl ContactSolver {
                         &mut out.displacement_n,
                         self.settings.tol_normal,
                         self.settings.max_iter_normal,
+                        self.settings.displacements,
                     ),
                     None => solve_normal(
                         &mut self.op33,

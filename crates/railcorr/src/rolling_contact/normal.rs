@@ -398,7 +398,9 @@ impl NormalPcg {
         };
     }
 
-    /// Solves like [`solve_normal`] (same arguments and outcome).
+    /// Solves like [`solve_normal`] (same arguments and outcome); `everywhere`: the
+    /// displacement `u` on the whole grid, else on the targets only (the contact area and the
+    /// elements below the approach; NaN elsewhere).
     #[allow(clippy::too_many_arguments)]
     pub fn solve(
         &mut self,
@@ -409,6 +411,7 @@ impl NormalPcg {
         u: &mut [f64],
         tol: f64,
         max_iter: usize,
+        everywhere: bool,
     ) -> NormalOutcome {
         let n = h.len();
         let nx = self.a.nx;
@@ -621,14 +624,25 @@ impl NormalPcg {
                 break;
             }
         }
-        // the displacement everywhere (deformed distance of the solution)
+        // the displacement of the solution: everywhere, or on the targets T only (the contact
+        // area and the elements below the approach; NaN elsewhere) — the products on T's
+        // bounding box instead of the whole grid (issue 10: the wear loop reads none of it)
         let member = &self.member;
         self.c.set(nx, |k| member[k] && p[k] > 0.0);
-        let direct = self.c.covered() as f64 * n as f64;
-        if direct <= self.fft_cost {
-            apply_spans(&self.a, p, u, &self.c, &self.all);
+        if everywhere {
+            let direct = self.c.covered() as f64 * n as f64;
+            if direct <= self.fft_cost {
+                apply_spans(&self.a, p, u, &self.c, &self.all);
+            } else {
+                self.fa.apply(p, u);
+            }
         } else {
-            self.fa.apply(p, u);
+            self.product(false, p, u, false);
+            for (uk, t) in u.iter_mut().zip(&self.target) {
+                if !t {
+                    *uk = f64::NAN;
+                }
+            }
         }
         if load {
             let (mut s, mut cnt) = (0.0, 0usize);
@@ -737,7 +751,7 @@ mod tests {
                 for fft in [0.0, f64::INFINITY] {
                     let mut pcg = NormalPcg::new(&k, &kb, fft);
                     let (mut p2, mut u2) = (vec![0.0; nn], vec![0.0; nn]);
-                    let o2 = pcg.solve(&h, area, cond, &mut p2, &mut u2, 1e-10, 500);
+                    let o2 = pcg.solve(&h, area, cond, &mut p2, &mut u2, 1e-10, 500, true);
                     assert!(o1.converged && o2.converged);
                     let sum: f64 = p1.iter().sum();
                     let diff: f64 = p1.iter().zip(&p2).map(|(a, b)| (a - b).abs()).sum();
