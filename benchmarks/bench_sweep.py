@@ -1,15 +1,26 @@
 """Benchmark of `railcorr.sweep`: what a sweep spends besides its points, and the speed-up of a
-local cluster of 2 workers over 1.
+local cluster of 2 workers over 1, for a sweep of kind passage, evolution or growth.
 
-Eight short passages (the bogie 1.25 -> 3.25 m on a 0.5 m tangent, the wear zone at 2.55 m;
-contact-geometry table 31 x 3) are run one by one in this process, each reduced and written as
-a results file (the baseline, same run),
-then as a sweep on a local cluster of 1 worker and of 2 workers (processes, one thread each).
-Prints the wall times, the cluster start, and per point the overhead of the sweep over the
-baseline: (sweep wall - cluster start - baseline) / points.
-Run: ``python benchmarks/bench_sweep.py``.
+The points are run one by one in this process, each reduced and its full results written as
+the sweep writes them (the baseline, same run), then as a sweep on a local cluster of 1 worker
+and of 2 workers (processes, one thread each; the engine's rayon pool inside each has the
+machine's cores). Prints the wall times, the cluster start, the time outside the points per
+point, the overhead per point of the sweep over the baseline: (sweep wall - cluster start -
+baseline) / points, the speed-up of 2 workers over 1, and the load average (1 min) at the start
+and end of each phase (the machine is shared).
+
+``--kind passage`` (default): eight short passages (the bogie 1.25 -> 3.25 m on a 0.5 m
+tangent, the wear zone at 2.55 m; contact-geometry table 31 x 3), the depth of the corrugation
+swept. ``--kind evolution``: eight evolutions of 2 passages each (the bogie 98.5 -> 101.8 m
+across a 0.25 m wear zone at 100 m; 20 track modes per direction, a 15 x 29 contact grid of
+1.2 mm; contact table 61 x 5), the corrugation depth swept. ``--kind growth``: four growth
+spectra of one seed (two 1-passage runs, +R and -R; the same track, zone and grid; bands 10 -
+100 mm), the pad's vertical stiffness swept.
+
+Run: ``python benchmarks/bench_sweep.py [--kind passage|evolution|growth]``.
 """
 
+import argparse
 import os
 import tempfile
 import time
@@ -19,7 +30,7 @@ import railcorr
 from railcorr.results import write_netcdf
 from railcorr.sweep import KINDS, load_sweep, sweep
 
-SCENARIO = """preset = "jin2006"
+PASSAGE_SCENARIO = """preset = "jin2006"
 [curve]
 tangent_length = 0.5
 [wear]
@@ -29,7 +40,41 @@ zone_length = 1.2
 output_interval = 1e-4
 output_interval_wear_zone = 1e-4
 """
-SWEEP = """scenario = "near.toml"
+
+# The small study of tests/test_growth.py (small()): 20 modes per direction, a 0.25 m wear zone
+# at 100 m along the track (90 m into the transition), a 15 x 29 contact grid of 1.2 mm.
+SMALL_SCENARIO = """preset = "jin2006"
+[track_model]
+modes_vertical = 20
+modes_lateral = 20
+modes_torsion = 20
+[wear]
+zone_start = 90.0
+zone_length = 0.25
+passages = 1
+[contact]
+grid_nx = 15
+grid_ny = 29
+grid_dx = 1.2e-3
+grid_dy = 1.2e-3
+"""
+
+GROWTH_SCENARIO = (
+    SMALL_SCENARIO
+    + """[corrugation]
+kind = "none"
+[roughness]
+kind = "spectrum"
+wavelength_min = 0.01
+wavelength_max = 0.1
+seed = 1
+"""
+)
+
+CASES = {
+    "passage": (
+        PASSAGE_SCENARIO,
+        """scenario = "case.toml"
 kind = "passage"
 [options]
 start = 1.25
@@ -37,33 +82,79 @@ end = 3.25
 table = [6e-3, 31, 10e-3, 3]
 [grid]
 "corrugation.depth" = {start = 0.2e-5, stop = 1.6e-5, num = 8}
-"""
+""",
+    ),
+    "evolution": (
+        SMALL_SCENARIO,
+        """scenario = "case.toml"
+kind = "evolution"
+[options]
+passages = 2
+start = 98.5
+end = 101.8
+table = [12e-3, 61, 20e-3, 5]
+[grid]
+"corrugation.depth" = {start = 0.2e-5, stop = 1.6e-5, num = 8}
+""",
+    ),
+    "growth": (
+        GROWTH_SCENARIO,
+        """scenario = "case.toml"
+kind = "growth"
+[options]
+seeds = [1]
+bands = [0.01, 0.1]
+start = 98.5
+end = 101.8
+[grid]
+"pad.stiffness_vertical" = {start = 5.0e7, stop = 1.2e8, num = 4}
+""",
+    ),
+}
 
 
-def main() -> None:
+def load() -> float:
+    """The 1-minute load average (runnable processes on the machine's cores)."""
+    return os.getloadavg()[0]
+
+
+def main(kind: str) -> None:
+    scenario, sweep_text = CASES[kind]
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
-        (tmp / "near.toml").write_text(SCENARIO)
+        (tmp / "case.toml").write_text(scenario)
         path = tmp / "sweep.toml"
-        path.write_text(SWEEP)
+        path.write_text(sweep_text)
         sw = load_sweep(path)
+        k_ = KINDS[kind]
         n = len(sw.points)
+        loads = {}
+        l0 = load()
         t0 = time.perf_counter()
         for k, p in enumerate(sw.points):
-            ds = KINDS["passage"].run(p.scenario, sw.options)
-            KINDS["passage"].reduce(ds)
-            write_netcdf(ds, tmp / "one-by-one" / f"{k}.nc")  # as the sweep writes each point
+            ds = k_.run(p.scenario, sw.options)
+            k_.reduce(ds)
+            write_netcdf(ds, tmp / "one-by-one" / f"{k}" / k_.file)  # as the sweep writes it
         base = time.perf_counter() - t0
+        loads["baseline"] = (l0, load())
         rows = []
         for workers in (1, 2):
+            l0 = load()
             t0 = time.perf_counter()
             ds = sweep(path, tmp / f"out{workers}", workers=workers)
             wall = time.perf_counter() - t0
+            loads[f"{workers} worker(s)"] = (l0, load())
+            failed = [str(e) for e in ds["error"].values.ravel() if e]
+            if failed:
+                raise SystemExit(f"{workers} worker(s): {len(failed)} point(s) failed: {failed[0]}")
             start = ds.attrs["cluster_start_seconds"]
             rows.append((workers, wall, start, float(ds["point_seconds"].sum())))
             secs = sorted(float(x) for x in ds["point_seconds"].values.ravel())
             print(f"{workers} worker(s): point times {', '.join(f'{x:.2f}' for x in secs)} s")
-        print(f"{n} points; one by one in-process (baseline): {base:.2f} s ({base / n:.2f} s each)")
+        print(
+            f"{n} {kind} points; one by one in-process (baseline): {base:.2f} s "
+            f"({base / n:.2f} s each)"
+        )
         for workers, wall, start, inside in rows:
             print(
                 f"{workers} worker(s): sweep {wall:.2f} s, of which cluster start {start:.2f} s; "
@@ -81,10 +172,17 @@ def main() -> None:
         )
         print(
             f"speed-up of 2 workers over 1: {wall1 / wall2:.2f} (with the cluster start), "
-            f"{(wall1 - s1) / (wall2 - s2):.2f} (without); load average {os.getloadavg()[0]:.1f}"
+            f"{(wall1 - s1) / (wall2 - s2):.2f} (without)"
+        )
+        print(
+            "load average (1 min) at start -> end: "
+            + "; ".join(f"{name} {a:.1f} -> {b:.1f}" for name, (a, b) in loads.items())
         )
 
 
 if __name__ == "__main__":
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--kind", choices=list(CASES), default="passage")
+    args = parser.parse_args()
     railcorr.load_scenario("jin2006")
-    main()
+    main(args.kind)
