@@ -17,7 +17,10 @@ across a 0.25 m wear zone at 100 m; 20 track modes per direction, a 15 x 29 cont
 spectra of one seed (two 1-passage runs, +R and -R; the same track, zone and grid; bands 10 -
 100 mm), the pad's vertical stiffness swept.
 
-Run: ``python benchmarks/bench_sweep.py [--kind passage|evolution|growth]``.
+``--threads N``: the engine's rayon threads per process (default: the machine's cores; the
+results are bitwise the same on any count).
+
+Run: ``python benchmarks/bench_sweep.py [--kind passage|evolution|growth] [--threads N]``.
 """
 
 import argparse
@@ -26,6 +29,7 @@ import tempfile
 import time
 from pathlib import Path
 
+import numpy as np
 import railcorr
 from railcorr.results import write_netcdf
 from railcorr.sweep import KINDS, load_sweep, sweep
@@ -131,9 +135,10 @@ def main(kind: str) -> None:
         loads = {}
         l0 = load()
         t0 = time.perf_counter()
+        reduced = []
         for k, p in enumerate(sw.points):
             ds = k_.run(p.scenario, sw.options)
-            k_.reduce(ds)
+            reduced.append(k_.reduce(ds))
             write_netcdf(ds, tmp / "one-by-one" / f"{k}" / k_.file)  # as the sweep writes it
         base = time.perf_counter() - t0
         loads["baseline"] = (l0, load())
@@ -147,9 +152,22 @@ def main(kind: str) -> None:
             failed = [str(e) for e in ds["error"].values.ravel() if e]
             if failed:
                 raise SystemExit(f"{workers} worker(s): {len(failed)} point(s) failed: {failed[0]}")
+            # The gathering puts each point's quantities at its place: the same bits as the
+            # baseline's (the engine is bitwise reproducible on any thread count).
+            differ = [
+                f"{v} at {p.changes}"
+                for p, red in zip(sw.points, reduced, strict=True)
+                for v in red.data_vars
+                if not np.array_equal(ds[v].values[p.index], red[v].values, equal_nan=True)
+            ]
+            if differ:
+                raise SystemExit(
+                    f"{workers} worker(s): sweep.nc differs from the baseline: {differ}"
+                )
             start = ds.attrs["cluster_start_seconds"]
             rows.append((workers, wall, start, float(ds["point_seconds"].sum())))
             secs = sorted(float(x) for x in ds["point_seconds"].values.ravel())
+            print(f"{workers} worker(s): gathered quantities bitwise those of the baseline")
             print(f"{workers} worker(s): point times {', '.join(f'{x:.2f}' for x in secs)} s")
         print(
             f"{n} {kind} points; one by one in-process (baseline): {base:.2f} s "
@@ -175,6 +193,7 @@ def main(kind: str) -> None:
             f"{(wall1 - s1) / (wall2 - s2):.2f} (without)"
         )
         print(
+            f"engine threads per process: {os.environ.get('RAYON_NUM_THREADS', 'all cores')}; "
             "load average (1 min) at start -> end: "
             + "; ".join(f"{name} {a:.1f} -> {b:.1f}" for name, (a, b) in loads.items())
         )
@@ -183,6 +202,16 @@ def main(kind: str) -> None:
 if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--kind", choices=list(CASES), default="passage")
+    parser.add_argument(
+        "--threads",
+        type=int,
+        default=None,
+        help="the engine's rayon threads per process (RAYON_NUM_THREADS, in this process and "
+        "in each worker; default: the machine's cores)",
+    )
     args = parser.parse_args()
+    if args.threads is not None:
+        # Read when the engine first uses rayon's pool; the workers inherit the environment.
+        os.environ["RAYON_NUM_THREADS"] = str(args.threads)
     railcorr.load_scenario("jin2006")
     main(args.kind)
