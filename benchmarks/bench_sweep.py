@@ -25,6 +25,7 @@ Run: ``python benchmarks/bench_sweep.py [--kind passage|evolution|growth] [--thr
 
 import argparse
 import os
+import resource
 import tempfile
 import time
 from pathlib import Path
@@ -122,6 +123,13 @@ def load() -> float:
     return os.getloadavg()[0]
 
 
+def cpu() -> float:
+    """CPU seconds (user + system) of this process and of its children that have ended (the
+    workers of a local cluster, once it is closed)."""
+    a, b = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
+    return a.ru_utime + a.ru_stime + b.ru_utime + b.ru_stime
+
+
 def main(kind: str) -> None:
     scenario, sweep_text = CASES[kind]
     with tempfile.TemporaryDirectory() as tmp:
@@ -132,8 +140,8 @@ def main(kind: str) -> None:
         sw = load_sweep(path)
         k_ = KINDS[kind]
         n = len(sw.points)
-        loads = {}
-        l0 = load()
+        loads, cpus = {}, {}
+        l0, c0 = load(), cpu()
         t0 = time.perf_counter()
         reduced = []
         for k, p in enumerate(sw.points):
@@ -142,13 +150,15 @@ def main(kind: str) -> None:
             write_netcdf(ds, tmp / "one-by-one" / f"{k}" / k_.file)  # as the sweep writes it
         base = time.perf_counter() - t0
         loads["baseline"] = (l0, load())
+        cpus["baseline"] = (cpu() - c0, base)
         rows = []
         for workers in (1, 2):
-            l0 = load()
+            l0, c0 = load(), cpu()
             t0 = time.perf_counter()
             ds = sweep(path, tmp / f"out{workers}", workers=workers)
             wall = time.perf_counter() - t0
             loads[f"{workers} worker(s)"] = (l0, load())
+            cpus[f"{workers} worker(s)"] = (cpu() - c0, wall)
             failed = [str(e) for e in ds["error"].values.ravel() if e]
             if failed:
                 raise SystemExit(f"{workers} worker(s): {len(failed)} point(s) failed: {failed[0]}")
@@ -191,6 +201,10 @@ def main(kind: str) -> None:
         print(
             f"speed-up of 2 workers over 1: {wall1 / wall2:.2f} (with the cluster start), "
             f"{(wall1 - s1) / (wall2 - s2):.2f} (without)"
+        )
+        print(
+            "CPU time per point, and the cores the phase had on average (CPU / wall): "
+            + "; ".join(f"{k} {c / n:.2f} s, {c / w:.2f}" for k, (c, w) in cpus.items())
         )
         print(
             f"engine threads per process: {os.environ.get('RAYON_NUM_THREADS', 'all cores')}; "
