@@ -349,6 +349,8 @@ def _growth_run(sc: Scenario, options: dict[str, Any]) -> xr.Dataset:
         kw["bands"] = (float(options["bands"][0]), float(options["bands"][1]))
     if options.get("method") is not None:
         kw["method"] = str(options["method"])
+    if options.get("table") is not None:
+        kw["table"] = tuple(options["table"])
     return growth(sc, passages=options.get("passages") or 1, **kw)
 
 
@@ -410,6 +412,7 @@ register(
             "end": Option(
                 float, "m", None, "bogie distance where each passage stops", _positive_distance
             ),
+            "table": Option(list, "-", None, "contact-geometry table (y m, n, yaw rad, n)", _table),
         },
     )
 )
