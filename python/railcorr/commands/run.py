@@ -16,6 +16,7 @@ A run can be stopped and continued:
 
 from __future__ import annotations
 
+import concurrent.futures
 import contextlib
 import json
 import time
@@ -320,10 +321,27 @@ def _evolution(sc, run_dir, ck, resuming, console, options, table, stop) -> xr.D
         checkpoint.write(run_dir, ck)
     t0 = time.time()
     interrupted_at = None
-    with _bar(console, "evolution") as bar:
+
+    def commit(ds_k: xr.Dataset, k: int, engine: bytes) -> None:
+        # passage k's file, then the checkpoint that counts it (a kill before the checkpoint
+        # is written runs passage k again on --resume: the same numbers)
+        p = write_netcdf(ds_k, run_dir / passage_file(k), encoding=_encoding(ds_k, ENCODING))
+        ck.files.append((passage_file(k), checkpoint.file_sha256(p)))
+        ck.passages_done = k
+        ck.engine = engine
+        checkpoint.write(run_dir, ck)
+
+    # Each passage's file and checkpoint are written on a second thread while the engine runs
+    # the next passage (it does not hold the interpreter): ~2 s of writing per passage off the
+    # passage's time (issue 10). One at a time, in order; ck is read only once it is done.
+    with (
+        _bar(console, "evolution") as bar,
+        concurrent.futures.ThreadPoolExecutor(1, thread_name_prefix="railcorr-write") as writer,
+    ):
         total = bar.add_task(
             "passages", total=n, completed=ck.passages_done, what=f"{ck.passages_done}/{n} passages"
         )
+        pending = None
         for k in range(ck.passages_done + 1, n + 1):
             if stop.requested:
                 break
@@ -335,19 +353,19 @@ def _evolution(sc, run_dir, ck, resuming, console, options, table, stop) -> xr.D
                 return True
 
             r = eng.run_passage(progress=cb, progress_every=PROGRESS_EVERY)
+            if pending is not None:
+                pending.result()  # the previous passage's file and checkpoint (raises its error)
+                pending = None
             if r["interrupted"]:
                 part = _dataset(r, sc)
                 s = float(part["distance"].values[-1]) if part.sizes.get("time", 0) else 0.0
                 interrupted_at = (k, s)
                 write_netcdf(part, run_dir / passage_file(k))
                 break
-            ds_k = passage_dataset(r, sc)
-            p = write_netcdf(ds_k, run_dir / passage_file(k), encoding=_encoding(ds_k, ENCODING))
-            ck.files.append((passage_file(k), checkpoint.file_sha256(p)))
-            ck.passages_done = k
-            ck.engine = eng.checkpoint()
-            checkpoint.write(run_dir, ck)
+            pending = writer.submit(commit, passage_dataset(r, sc), k, eng.checkpoint())
             bar.update(total, completed=k, what=f"{k}/{n} passages")
+        if pending is not None:
+            pending.result()
         bar.stop()
         complete = ck.passages_done == n
         path = run_dir / RESULTS
