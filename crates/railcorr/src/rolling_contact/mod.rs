@@ -928,15 +928,15 @@ impl ContactSolver {
             }
         }
         // the previous displacement difference at each particle's previous position (CG path,
-        // identical materials: after the normal problem, on its contact area only)
+        // identical materials: after the normal problem, only where slip is read)
         let mut deferred: Option<f64> = None;
         if let Some(prev) = previous {
             let nnz_prev = prev.pressure.iter().filter(|p| **p > 0.0).count();
             match problem.motion {
                 Motion::Transient { rolling_step, .. } if self.pair0.is_some() => {
                     if self.coupling.is_none() {
-                        // identical materials: the slip is wanted on the present contact
-                        // area only, known after the normal problem (below)
+                        // identical materials: the slip is read on the present contact area
+                        // (and the elements leaving it), known after the normal problem (below)
                         deferred = Some(rolling_step);
                     } else {
                         self.subtract_shifted_pair(
