@@ -143,7 +143,7 @@ def render(
         caption = figs.captions.get(fname) or fname.replace("_", " ")
         body.append(
             f'<figure id="fig-{_e(fname)}"><img alt="{_e(fname)}" '
-            f'src="data:image/png;base64,{plots.png_base64(fig)}">'
+            f'src="data:image/png;base64,{figs.png_base64(fname, fig)}">'
             f"<figcaption>{_e(caption)}</figcaption></figure>"
         )
     for fname, why in figs.skipped:

@@ -32,6 +32,9 @@ class Figures:
     skipped: list[tuple[str, str]] = field(default_factory=list)
     captions: dict[str, str] = field(default_factory=dict)
     paths: list[Path] = field(default_factory=list)
+    # The PNG of each figure written by `save`, by name (the report embeds these rather than
+    # rendering every figure a second time).
+    png: dict[str, bytes] = field(default_factory=dict)
 
     def save(self, out: Path) -> list[Path]:
         """Writes every figure as OUT/NAME.png; returns the paths."""
@@ -40,10 +43,19 @@ class Figures:
         paths = []
         for name, fig in self.drawn:
             p = out / f"{name}.png"
-            fig.savefig(p, dpi=DPI)
+            buf = io.BytesIO()
+            fig.savefig(buf, format="png", dpi=DPI)
+            self.png[name] = buf.getvalue()
+            p.write_bytes(self.png[name])
             paths.append(p)
         self.paths = paths
         return paths
+
+    def png_base64(self, name: str, fig: Figure) -> str:
+        """Figure `name` as a base64 PNG: the one `save` wrote, else rendered now."""
+        if name in self.png:
+            return base64.b64encode(self.png[name]).decode("ascii")
+        return png_base64(fig)
 
 
 def collect(ds: xr.Dataset, makers: list[tuple[str, Callable[[xr.Dataset], Figure]]]) -> Figures:
