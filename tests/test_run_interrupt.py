@@ -164,8 +164,13 @@ def test_passages_must_be_at_least_one(scen, tmp_path):
 def test_the_stop_handler_exits_with_128_plus_the_signal():
     from railcorr.commands.stop import StopOnSignals
 
+    # The handler in place before is put back (Python's default_int_handler in a terminal;
+    # SIG_IGN when the tests were started in the background by a shell without job control,
+    # or left so by an earlier test).
+    before = signal.getsignal(signal.SIGINT)
     with StopOnSignals() as stop:
+        assert signal.getsignal(signal.SIGINT) is not before
         os.kill(os.getpid(), signal.SIGINT)
         time.sleep(0.01)
         assert stop.requested and stop.name == "SIGINT" and stop.exit_code == 130
-    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    assert signal.getsignal(signal.SIGINT) is before
