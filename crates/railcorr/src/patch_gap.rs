@@ -103,16 +103,10 @@ impl PatchGap {
         wear: &[&[f64]],
     ) -> bool {
         let g = self.grid;
-        let Some(rc) = self.rail.at_y(place.rail_y) else {
+        let Some((rc, sr0)) = self.rail.at_y_with_arc(place.rail_y) else {
             return false;
         };
-        let Some(wc) = self.wheel.at_y(place.wheel_y) else {
-            return false;
-        };
-        let (Some(sr0), Some(sw0)) = (
-            self.rail.arc_at_y(place.rail_y),
-            self.wheel.arc_at_y(place.wheel_y),
-        ) else {
+        let Some((wc, sw0)) = self.wheel.at_y_with_arc(place.wheel_y) else {
             return false;
         };
         let th_r = rc.slope.atan();

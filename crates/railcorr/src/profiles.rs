@@ -477,10 +477,10 @@ impl Profile {
         self.locate_y(y).map(|(_, e)| self.point_from(e))
     }
 
-    /// The arc-length parameter (m) of the point at lateral coordinate `y`, or None outside
-    /// the profile.
-    pub fn arc_at_y(&self, y: f64) -> Option<f64> {
-        self.locate_y(y).map(|(s, _)| s)
+    /// The point at lateral coordinate `y` (as [`Profile::at_y`]) and its arc-length
+    /// parameter (m), or None outside the profile.
+    pub fn at_y_with_arc(&self, y: f64) -> Option<(ProfilePoint, f64)> {
+        self.locate_y(y).map(|(s, e)| (self.point_from(e), s))
     }
 
     /// The spline parameter s and the spline values at lateral coordinate y (see `at_y`).

@@ -936,17 +936,12 @@ impl PairOperator {
         tgt: &RowSpans,
     ) {
         let direct = 1.5 * src.covered() as f64 * tgt.covered() as f64;
-        for j in 0..self.both.lo.len() {
-            let (a, b) = (&mut self.both.lo[j], &mut self.both.hi[j]);
-            (*a, *b) = (1, 0);
-            for s in [src, tgt] {
-                if s.lo[j] <= s.hi[j] {
-                    if *a > *b {
-                        (*a, *b) = (s.lo[j], s.hi[j]);
-                    } else {
-                        (*a, *b) = ((*a).min(s.lo[j]), (*b).max(s.hi[j]));
-                    }
-                }
+        self.both.lo.copy_from_slice(&src.lo);
+        self.both.hi.copy_from_slice(&src.hi);
+        for j in 0..tgt.lo.len() {
+            if tgt.lo[j] <= tgt.hi[j] {
+                self.both.include(j, tgt.lo[j]);
+                self.both.include(j, tgt.hi[j]);
             }
         }
         let np = self.fft.set_window(&self.both) as f64;
