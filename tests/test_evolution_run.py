@@ -3,6 +3,7 @@ processes stopped by real signals: a kill -9 at any moment or a Ctrl-C inside a 
 `--resume`, gives results bitwise identical to an uninterrupted run; what the file holds is
 consistent (each rail's accumulated change is the sum of its wheels' contributions)."""
 
+import json
 import signal
 import subprocess
 import sys
@@ -97,6 +98,17 @@ def test_the_evolution_file_is_consistent(reference):
         )
     for name in ("wear_patterns", "wave_over_passages", "contact_along_zone"):
         assert (reference / f"{name}.png").stat().st_size > 10_000
+    # the surface the wear is added to: Eq. 30's corrugation on the wear grid, both rails,
+    # w_30 = (d/4) (1 - sin(2 pi x / lambda)) (1 - sin(2 pi y / lambda_y)), x from the transition's
+    # start (the engine's Excitation, written once per file)
+    sc = json.loads(ds.attrs["scenario"])
+    c, x0 = sc["corrugation"], sc["curve"]["tangent_length"]
+    x, y = ds["x"].values[:, None], ds["y"].values[None, :]
+    w30 = 0.25 * c["depth"] * (1 - np.sin(2 * np.pi * (x - x0) / c["wavelength"]))
+    w30 = w30 * (1 - np.sin(2 * np.pi * y / c["lateral_wavelength"]))
+    assert ds["rail_initial_depth"].dims == ("rail", "x", "y")
+    for rail in (1, 2):
+        np.testing.assert_allclose(ds["rail_initial_depth"].sel(rail=rail), w30, rtol=0, atol=1e-17)
 
 
 @pytest.mark.parametrize("when", ["inside passage 2", "before the first checkpoint"])

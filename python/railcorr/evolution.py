@@ -272,8 +272,8 @@ def add_wear_of_single_passage(ds: xr.Dataset, r: dict) -> xr.Dataset:
     """Adds the wear of a single passage (``railcorr.run``: the engine's dict `r` of the one
     passage) to its Dataset as an evolution file holds it: the variables of ``PER_PASSAGE``
     (the normal load aside: it stays the passage's history (time, wheel)) with a leading
-    ``passage`` dimension of length 1, ``rail_initial_depth`` (rail, x, y) when the engine gives
-    it, the coordinates and attributes of ``add_wear``."""
+    ``passage`` dimension of length 1, ``rail_initial_depth`` (rail, x, y), the coordinates and
+    attributes of ``add_wear``."""
     add_wear(ds, r)
     k = int(r["passage"])
     for v in PER_PASSAGE:

@@ -30,6 +30,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from railcorr import _core
 from railcorr.errors import RailcorrError
 from railcorr.evolution import RAIL_OF_WHEEL, evolve, worn
 from railcorr.scenario import Scenario, load_scenario
@@ -70,45 +71,6 @@ def third_octave_bands(wavelength_min: float, wavelength_max: float) -> np.ndarr
     return np.column_stack([c, c / THIRD, c * THIRD]) if c.size else np.zeros((0, 3))
 
 
-_M64 = (1 << 64) - 1
-
-
-class _SplitMix:
-    """SplitMix64 (Steele, Lea & Flood 2014), uniform in [0, 1): the engine's generator, bit
-    for bit (``excitation::SplitMix``)."""
-
-    def __init__(self, state: int) -> None:
-        self.state = state & _M64
-
-    def uniform(self) -> float:
-        self.state = (self.state + 0x9E3779B97F4A7C15) & _M64
-        z = self.state
-        z = ((z ^ (z >> 30)) * 0xBF58476D1CE4E5B9) & _M64
-        z = ((z ^ (z >> 27)) * 0x94D049BB133111EB) & _M64
-        z ^= z >> 31
-        return (z >> 11) / float(1 << 53)
-
-
-def roughness_components(r: dict, rail: int) -> np.ndarray:
-    """The cosines (amplitude m, wavenumber 1/m, phase rad) of the ``[roughness]`` spectrum of
-    engine rail `rail` (0 left, 1 right), as the engine synthesises them
-    (``excitation::synthesise``): per band of level L_b = L_ref + slope log10(c / lambda_ref)
-    (dB re 1 um), N cosines of amplitude 1 um 10^(L_b/20) sqrt(2/N), one in each of N equal
-    wavenumber sub-bands at a random point of it, with a random phase."""
-    n = int(r["components_per_band"])
-    rng = _SplitMix(int(r["seed"]) ^ ((0xA0761D6478BD642F * (rail + 1)) & _M64))
-    out = []
-    for c, lo, hi in third_octave_bands(r["wavelength_min"], r["wavelength_max"]):
-        level = r["level_reference"] + r["level_slope"] * math.log10(c / r["wavelength_reference"])
-        a = 1e-6 * 10.0 ** (level / 20.0) * math.sqrt(2.0 / n)
-        k_lo, k_hi = 2.0 * math.pi / hi, 2.0 * math.pi / lo
-        dk = (k_hi - k_lo) / n
-        for i in range(n):
-            k = k_lo + (i + rng.uniform()) * dk
-            out.append((a, k, 2.0 * math.pi * rng.uniform()))
-    return np.array(out).reshape(-1, 3)
-
-
 def _read_measured(path: str) -> tuple[np.ndarray, np.ndarray]:
     s, w = [], []
     for line in Path(path).read_text().splitlines():
@@ -122,38 +84,18 @@ def _read_measured(path: str) -> tuple[np.ndarray, np.ndarray]:
 
 
 def initial_depth(sc: dict, rail: int, s: np.ndarray, y: np.ndarray) -> np.ndarray:
-    """The initial vertical irregularity depth (m, material missing > 0; w_30 of Eq. 22 without
-    the dent) of engine rail `rail` (0 left, 1 right) on the grid s (m along the track) x y (m
-    across the head): the corrugation of Eq. 29 or 30 from the start of the transition and the
-    ``[roughness]`` (the engine's ``Excitation::initial``; the spectrum summed exactly here, the
-    engine interpolates its table to 1e-4 of the amplitude at lambda_min)."""
-    s = np.asarray(s, dtype=float)
-    y = np.asarray(y, dtype=float)
-    out = np.zeros((s.size, y.size))
-    c = sc["corrugation"]
-    x = s - sc["curve"]["tangent_length"]
-    on = (x >= 0.0)[:, None]
-    k = 2.0 * math.pi / c["wavelength"]
-    if c["kind"] == "cosine":
-        out += np.where(on, 0.5 * c["depth"] * (1.0 - np.cos(k * x))[:, None], 0.0)
-    elif c["kind"] == "cosine2d":
-        ky = 2.0 * math.pi / c["lateral_wavelength"]
-        across = 1.0 - np.sin(ky * y)
-        out += np.where(on, 0.25 * c["depth"] * np.outer(1.0 - np.sin(k * x), across), 0.0)
-    r = sc["roughness"]
-    if r["kind"] == "spectrum":
-        comps = roughness_components(r, rail)
-        v = np.zeros_like(s)
-        for a, kk, phi in comps:
-            v += a * np.cos(kk * s + phi)
-        out += np.where(s >= 0.0, v, 0.0)[:, None]
-    elif r["kind"] == "file":
-        high = 1 if sc["curve"]["direction"] == "left" else 0
-        f = r["file_high"] if rail == high else r["file_low"]
-        if f:
-            xs, ws = _read_measured(f)
-            out += np.interp(s, xs, ws, left=0.0, right=0.0)[:, None]
-    return out
+    """The initial vertical irregularity depth (m, material missing > 0; w_30 of Eq. 22) of
+    engine rail `rail` (0 left, 1 right) of the scenario dict `sc` on the grid s (m along the
+    track) x y (m across the head), array (s, y): the corrugation of Eq. 29 or 30 from the start
+    of the transition, the dent and the ``[roughness]``, from the engine itself
+    (``Excitation::initial_vertical_on``; the spectrum as its table, to 1e-4 of the amplitude at
+    lambda_min)."""
+    s = np.ascontiguousarray(s, dtype=float).ravel()
+    y = np.ascontiguousarray(y, dtype=float).ravel()
+    try:
+        return _core.initial_depth(json.dumps(sc), int(rail), s, y)
+    except _core.ScenarioError as e:
+        raise RailcorrError(str(e)) from None
 
 
 def signed_irregularity(
@@ -894,7 +836,6 @@ __all__ = [
     "growth",
     "growth_dataset",
     "initial_depth",
-    "roughness_components",
     "signed_irregularity",
     "spectrum_of",
     "third_octave_bands",

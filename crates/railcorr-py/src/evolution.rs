@@ -144,6 +144,10 @@ impl Evolution {
         };
         d.set_item("wear_depth", cube(pw.wear_by_wheel.concat(), 4)?)?;
         d.set_item("rail_profile_change", cube(s.depth.concat(), 2)?)?;
+        d.set_item(
+            "rail_initial_depth",
+            cube(self.engine.initial_depth().concat(), 2)?,
+        )?;
         let mut vert = Vec::with_capacity(2 * g.len());
         for rail in 0..2 {
             for i in 0..nx {

@@ -5,6 +5,7 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
 mod evolution;
+mod excitation;
 mod geometry;
 mod passage;
 mod rolling_contact;
@@ -67,5 +68,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     rolling_contact::register(m)?;
     passage::register(m)?;
     evolution::register(m)?;
+    excitation::register(m)?;
     Ok(())
 }

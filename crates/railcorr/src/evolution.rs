@@ -217,6 +217,16 @@ impl Evolution {
         &self.surface
     }
 
+    /// The initial irregularity of each rail (m, vertical, material missing > 0; w_30 of Eq. 22)
+    /// on the wear grid, (nx, ny) row-major as `surface().depth`: the surface the wear of every
+    /// passage is added to (the paper's Figs. 18 and 23 show the two together).
+    pub fn initial_depth(&self) -> [Vec<f64>; 2] {
+        let g = &self.surface.grid;
+        let x: Vec<f64> = (0..g.nx).map(|i| g.x(i)).collect();
+        let y: Vec<f64> = (0..g.ny).map(|j| g.y(j)).collect();
+        [0, 1].map(|rail| self.excitation.initial_vertical_on(rail, &x, &y))
+    }
+
     /// Replaces the accumulated surface (tests, studies); the count is kept.
     pub fn set_surface(&mut self, s: RailSurface) {
         self.surface = Arc::new(s);

@@ -170,9 +170,11 @@ impl Roughness {
                 }
                 let j = xs.partition_point(|&x| x <= s).clamp(1, xs.len() - 1);
                 let (x0, x1, w0, w1) = (xs[j - 1], xs[j], w[j - 1], w[j]);
-                let slope = (w1 - w0) / (x1 - x0);
-                out.vertical += w0 + slope * (s - x0);
-                out.vertical_slope += slope;
+                // In this form the file's depths come back exactly at both ends of a segment
+                // (the growth spectrum's +R / -R files hold -+ each other's depths exactly).
+                let t = (s - x0) / (x1 - x0);
+                out.vertical += w0 * (1.0 - t) + w1 * t;
+                out.vertical_slope += (w1 - w0) / (x1 - x0);
             }
         }
     }
@@ -434,6 +436,18 @@ impl Excitation {
         out
     }
 
+    /// The initial vertical irregularity of `rail` (m, material missing > 0: `initial(..)
+    /// .vertical`, w_30 of Eq. 22) at the nodes of the grid `s` (m along the track) x `y` (m,
+    /// rail profile frame), row-major with `s` outer: the rail surface the wear is added to
+    /// (results' `rail_initial_depth`) and the growth spectrum's input, from this one function.
+    pub fn initial_vertical_on(&self, rail: usize, s: &[f64], y: &[f64]) -> Vec<f64> {
+        let mut out = Vec::with_capacity(s.len() * y.len());
+        for &si in s {
+            out.extend(y.iter().map(|&yj| self.initial(rail, si, yj).vertical));
+        }
+        out
+    }
+
     /// The initial irregularity (w_30 of Eq. 22: corrugation, dent, roughness) without wear.
     #[inline]
     pub fn initial(&self, rail: usize, s: f64, y: f64) -> Irregularity {
@@ -667,6 +681,25 @@ mod tests {
         assert_eq!(e.at(0, 9.9, 0.0).vertical, 0.0);
         assert_eq!(e.at(0, 11.1, 0.0).vertical, 0.0);
         assert_eq!(e.at(1, 10.25, 0.0).vertical, 0.0);
+        // The file's depths come back exactly at its points, the last one included (the
+        // growth spectrum's -R file holds minus the +R run's surface bit for bit), here on
+        // points and depths with no exact binary form (41 points: there the former form
+        // w0 + slope (s - x0) missed the last depth by an ulp).
+        let rows: Vec<(String, String)> = (0..41)
+            .map(|i| {
+                let (s, w) = (
+                    20.0 + 0.1 * i as f64 / 3.0,
+                    1e-6 * (0.7 * i as f64).sin() / 3.0,
+                );
+                (format!("{s:e}"), format!("{w:e}"))
+            })
+            .collect();
+        let text: String = rows.iter().map(|(s, w)| format!("{s} {w}\n")).collect();
+        std::fs::write(&p, text).unwrap();
+        let e = Excitation::from_scenario(&sc).unwrap();
+        let num = |v: &String| v.parse::<f64>().unwrap();
+        let (xs, ws): (Vec<f64>, Vec<f64>) = rows.iter().map(|(s, w)| (num(s), num(w))).unzip();
+        assert_eq!(e.initial_vertical_on(0, &xs, &[0.0]), ws);
         sc.roughness.file_low = dir.join("missing.txt").to_string_lossy().into_owned();
         let err = Excitation::from_scenario(&sc).unwrap_err().to_string();
         assert!(
