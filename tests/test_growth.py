@@ -3,10 +3,10 @@
 Closed forms first (no engine): the band estimator recovers a known gain and shift; the bands'
 resolvability follows the stated rules; the +R / -R irregularity files hold the irregularity
 exactly; a measured file excites the bands it has content in. Then the real engine on a small
-study (a 0.25 m wear zone 10 m into the circular curve, 20 modes per direction, a coarse 1.2 mm
-contact grid, 0.6 mm for the linearity check): the roughness-driven wear (W(+R) - W(-R)) / 2 is
-linear in the roughness, and a single wavelength on one rail grows at the rate the broadband
-spectrum gives its band."""
+study (a 0.25 m wear zone 10 m into the circular curve, 20 modes per direction, a 0.6 mm contact
+grid; 1.2 mm for the command's test): the roughness-driven wear (W(+R) - W(-R)) / 2 is linear in
+the roughness, and a single wavelength on one rail, its wheelbase term averaged out, grows at the
+rate the broadband spectrum gives its band."""
 
 import numpy as np
 import pytest
@@ -138,9 +138,11 @@ LAMBDA_HIGH = 10**-1.8
 pair of runs checks every wheel and shows each rail's response to the other rail's cosine."""
 
 FINE = {"grid_nx": 31, "grid_ny": 59, "grid_dx": 0.6e-3, "grid_dy": 0.6e-3}
-"""The contact grid of the linearity check (0.6 mm): on the study's 1.2 mm grid the trailing,
-partly sticking wheels' stick/slip boundary moves by whole elements (helper growth-2: wheel 4
-deviates 16.5 % from linearity there; docs/validation.md "Growth-rate spectrum")."""
+"""The contact grid of the engine's checks (0.6 mm): on the 1.2 mm grid the trailing, partly
+sticking wheels' stick/slip boundary moves by whole elements (helper growth-2: wheel 4 deviates
+16.5 % from linearity there), and the spectrum's band for wheel 4 lies 26 % beyond the single
+wavelength's, 4 standard errors of 8 seeds (the broadband roughness, larger, moves the boundary
+more): on 0.6 mm the two agree to 2 % (docs/validation.md "Growth-rate spectrum")."""
 
 
 def small(**kw):
@@ -166,28 +168,52 @@ def band_amplitude(wavelength):
     return np.sqrt(2.0) * 1e-6 * 10 ** (10.0 * np.log10(wavelength / 0.04) / 20.0)
 
 
+SEEDS = list(range(1, 9))
+"""The spectrum's seeds for the single-wavelength check: eight. On the 0.25 m zone the Hann
+window's main lobe (+-50 rad/m) is as wide as a band (58 rad/m at 25.1 mm), so one seed's band
+value scatters widely (wheel 2 at 25.1 mm: 2.6e-5 a passage from seed to seed, docs/validation.md);
+three seeds (the first version of this check) happened to agree with each other to 0.6e-5 and so
+understated the spread."""
+
+
+def wheelbase_step(sc):
+    """The wavenumber offset pi / (2 l_b) (1/m), l_b = 2 l_t the bogie's wheelbase: a cosine at k
+    also runs under the other wheelset a wheelbase later, so a wheel's single-wavelength gain is
+    H(k) = A(k) + B(k) e^(-+i k l_b) (A: its own wheelset's response; B: the other wheelset's,
+    through the rail and the bogie) and changes on the scale 2 pi / l_b = 2.6 rad/m, a 1 %
+    change of wavelength at 25 mm. The runs at k -+ pi / (2 l_b) have e^(-+i k l_b) in
+    quadrature: their mean is A(k), the gain a band of the broadband spectrum averages (its
+    cosines' wavenumbers spread over the band, ~50 rad/m, so the e^(-+i k l_b) term averages
+    out over seeds)."""
+    return np.pi / (4.0 * float(sc.to_dict()["vehicle"]["half_wheelbase"]))
+
+
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory):
-    """railcorr.growth (antisymmetric: +R and -R per seed) of seeds 1-3 and of one cosine on
-    each rail (measured-roughness files, LAMBDA_HIGH on the high rail, LAMBDA on the low one, each
-    of its band's rms in the spectrum): 8 passages on the 1.2 mm grid."""
+    """railcorr.growth (antisymmetric: +R and -R per seed) of SEEDS and of one cosine on each rail
+    (measured-roughness files, near LAMBDA_HIGH on the high rail and LAMBDA on the low one, each of
+    its band's rms in the spectrum) at the two wavenumbers k -+ wheelbase_step: 20 passages on the
+    0.6 mm grid FINE."""
     d = tmp_path_factory.mktemp("single")
-    files = {
-        "kind": "file",
-        "file_high": _cosine_file(d / "high.txt", LAMBDA_HIGH, band_amplitude(LAMBDA_HIGH)),
-        "file_low": _cosine_file(d / "low.txt", LAMBDA, band_amplitude(LAMBDA)),
-    }
-    return {
-        "spectrum": growth(small(), seeds=[1, 2, 3], **RANGE),
-        "single": growth(small(roughness=files), **RANGE),
-    }
+    dk = wheelbase_step(small())
+    single = {}
+    for sign, name in ((-1, "minus"), (1, "plus")):
+        lh, ll = (2 * np.pi / (2 * np.pi / lam + sign * dk) for lam in (LAMBDA_HIGH, LAMBDA))
+        files = {
+            "kind": "file",
+            "file_high": _cosine_file(d / f"high_{name}.txt", lh, band_amplitude(LAMBDA_HIGH)),
+            "file_low": _cosine_file(d / f"low_{name}.txt", ll, band_amplitude(LAMBDA)),
+        }
+        single[name] = growth(small(contact=FINE, roughness=files), **RANGE)
+    return {"spectrum": growth(small(contact=FINE), seeds=SEEDS, **RANGE), "single": single}
 
 
 @pytest.fixture(scope="module")
-def linear():
-    """railcorr.growth of seed 1 at full and half the amplitude on the 0.6 mm grid: 4 passages."""
+def linear(runs):
+    """railcorr.growth of seed 1 at full (the spectrum's first seed) and half the amplitude on the
+    0.6 mm grid: 2 passages more."""
     return {
-        "full": growth(small(contact=FINE), seeds=[1], **RANGE),
+        "full": runs["spectrum"],
         "half": growth(
             small(contact=FINE, roughness={"level_reference": HALF}), seeds=[1], **RANGE
         ),
@@ -246,50 +272,46 @@ def _transfer(ds, wheel_from, wheel_to, j):
     return float(c[0].real / rr[0])
 
 
-GAP_SINGLE = (
-    "measured (one cosine on each rail, 1.2 mm grid): wheels 1, 3, 4 and rail 1 agree, wheel 2 "
-    "(leading, low rail) does not: +2.31e-5 vs -2.61e-5 +- 0.61e-5 a passage (rail 2: +0.82e-5 "
-    "vs -3.39e-5 +- 0.68e-5). Not the other rail (cross-rail response <= 3 %), not the other "
-    "bands; at seed 1's own eight band wavenumbers wheel 2's gain Re H changes sign from one to "
-    "the next (+2.5 ... -4.1e-5, 796-979 Hz) and their superposition gives the band: -3.05e-5 vs "
-    "-3.28e-5 measured (wheel 4: -1.326e-5 vs -1.323e-5). So the centre cosine is not the band's "
-    "rate for wheel 2 on this 0.25 m zone (the band's cosines are not resolved); why its gain is "
-    "so irregular is not identified (docs/validation.md)"
-)
-
-
 @needs_engine
-@pytest.mark.xfail(strict=True, reason=GAP_SINGLE)
 def test_a_single_wavelength_grows_at_the_rate_of_its_band_in_the_spectrum(runs):
-    # One cosine on each rail (LAMBDA_HIGH on the high rail, wheels 1 and 3; LAMBDA on the low
-    # one, wheels 2 and 4) gives each wheel the growth rate the broadband spectrum (3 seeds, the
-    # rails independent) gives its rail's band, within the spread of the seeds: |g_single -
-    # mean| <= 3 standard deviations of the mean (seed-to-seed scatter: the band's cosines lie
-    # at random wavenumbers over its width, where the response is not constant, the other rail's
-    # roughness adds its uncorrelated response, and the finite zone leaks neighbouring bands in).
-    # The spectrum's rails are independent, so its expected growth is the response to the
-    # wheel's own rail only: the cosine must lie on one rail (a cosine on both rails in phase
-    # adds the response to the other rail's: helper growth-2's wheel 2 disagreed in sign).
-    spec, one = runs["spectrum"], runs["single"]
+    # One cosine on each rail (near LAMBDA_HIGH on the high rail, wheels 1 and 3; near LAMBDA on
+    # the low one, wheels 2 and 4), at k -+ pi / (2 l_b) (wheelbase_step): the mean of the two
+    # runs' growth rates, A(k) (the single-wavelength gain with the other wheelset's
+    # contribution, in quadrature between the two, averaged out), is the rate the broadband
+    # spectrum (SEEDS, the rails independent) gives its rail's band, within the spread of the
+    # seeds: |g_single - mean| <= 3 standard deviations of the mean. Source of the spread: the
+    # band's cosines lie at random wavenumbers over its width, where the response is not
+    # constant, and are not resolved on the 0.25 m zone; the other rail's roughness adds its
+    # uncorrelated response; the finite zone leaks neighbouring bands in. The spectrum's rails
+    # are independent, so its expected growth is the response to the wheel's own rail only: the
+    # cosine must lie on one rail (the cross-rail response, printed below, is <= 3 % of the own).
+    # A single cosine at the band centre alone gives A + B e^(-+i k l_b) instead: for wheel 2
+    # (|B| / |A| = 0.8 here) +2.31e-5 against the band's -0.6e-5 (docs/validation.md).
+    spec, pair = runs["spectrum"], runs["single"]
     band = spec["band"].values
     jh, jl = (int(np.argmin(np.abs(band - lam))) for lam in (LAMBDA_HIGH, LAMBDA))
-    assert np.array_equal(np.flatnonzero(one["resolvable"].values), [jh, jl])
+    for one in pair.values():
+        assert np.array_equal(np.flatnonzero(one["resolvable"].values), [jh, jl])
     assert spec["resolvable"].values[jh] and spec["resolvable"].values[jl]
+    n = spec.sizes["seed"]
+    assert n == len(SEEDS)
     cases = [("wheel", w, j) for w, j in ((1, jh), (2, jl), (3, jh), (4, jl))]
     cases += [("rail", 1, jh), ("rail", 2, jl)]
     bad = []
     for who, i, j in cases:
         sfx = "" if who == "wheel" else "_rail"
         sel = {"passage": 0, "band": j, who: i - 1}
-        g1 = float(one[f"growth{sfx}"].isel(seed=0, **sel))
+        gm, gp = (float(one[f"growth{sfx}"].isel(seed=0, **sel)) for one in pair.values())
+        g1 = (gm + gp) / 2
         m = float(spec[f"growth{sfx}_mean"].isel(**sel))
         sd = float(spec[f"growth{sfx}_std"].isel(**sel))
         g = spec[f"growth{sfx}"].isel(**sel).values
-        ok = abs(g1 - m) <= 3 * sd / np.sqrt(3) + 1e-3 * abs(m)
+        ok = abs(g1 - m) <= 3 * sd / np.sqrt(n) + 1e-3 * abs(m)
         print(
             who,
             i,
-            f"band {band[j] * 1e3:.1f} mm single {g1:.3e} spectrum {m:.3e} +- {sd:.2e}",
+            f"band {band[j] * 1e3:.1f} mm single {g1:.3e} (k - dk {gm:.3e}, k + dk {gp:.3e})",
+            f"spectrum {m:.3e} +- {sd:.2e} (std of {n} seeds)",
             "per seed",
             g,
             "ok" if ok else "FAILS",
@@ -298,6 +320,7 @@ def test_a_single_wavelength_grows_at_the_rate_of_its_band_in_the_spectrum(runs)
             bad.append((who, i, g1, m, sd))
     # the other rail's response (printed, docs/validation.md): each rail's wheels' wear in the
     # other rail's band per unit of the other rail's cosine
+    one = pair["minus"]
     for src, dst, j in ((2, 1, jl), (2, 3, jl), (1, 2, jh), (1, 4, jh)):
         print(
             f"wheel {dst} per unit of wheel {src}'s surface, band {band[j] * 1e3:.1f} mm:",
