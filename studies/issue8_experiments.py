@@ -57,8 +57,14 @@ def stick_fractions(ds, length: float = 8.0, samples: int = 24) -> dict:
             for i in pick:
                 g = {
                     v: float(ds[f"patch_{v}"].isel(time=i).sel(wheel=w).values[k])
-                    for v in ("normal_load", "creepage_longitudinal", "creepage_lateral",
-                              "creepage_spin", "semi_axis_longitudinal", "semi_axis_lateral")
+                    for v in (
+                        "normal_load",
+                        "creepage_longitudinal",
+                        "creepage_lateral",
+                        "creepage_spin",
+                        "semi_axis_longitudinal",
+                        "semi_axis_lateral",
+                    )
                 }
                 n, a, b = g["normal_load"], g["semi_axis_longitudinal"], g["semi_axis_lateral"]
                 if n <= 100.0 or a <= 0.0 or b <= 0.0:
@@ -68,17 +74,24 @@ def stick_fractions(ds, length: float = 8.0, samples: int = 24) -> dict:
                     grid=grid,
                     hertz=(a, b),
                     normal_load=n,
-                    creepage=(g["creepage_longitudinal"], g["creepage_lateral"],
-                              g["creepage_spin"]),
+                    creepage=(
+                        g["creepage_longitudinal"],
+                        g["creepage_lateral"],
+                        g["creepage_spin"],
+                    ),
                     friction=f,
                     tolerance=1e-6,
                 )
                 fr.append(r.stick_area / r.contact_area)
                 sat.append(float(np.hypot(r.force[0], r.force[1])) / (f * n))
             rows[patch] = (
-                {"stick_fraction": float(np.mean(fr)), "saturation_kalker": float(np.mean(sat)),
-                 "loaded_samples": len(fr)}
-                if fr else None
+                {
+                    "stick_fraction": float(np.mean(fr)),
+                    "saturation_kalker": float(np.mean(sat)),
+                    "loaded_samples": len(fr),
+                }
+                if fr
+                else None
             )
         out[w] = rows
     return out
@@ -91,8 +104,11 @@ def dn(ds) -> list[float]:
     res = []
     for w in (1, 2, 3, 4):
         m = np.asarray(P.wear_zone_mask(ds, 1 if w <= 2 else 2))
-        res.append(P._harmonic_ptp(ds["normal_load"].sel(wheel=w).values[m],
-                                   ds["time"].values[m], f0) * P.G / 1e3)
+        res.append(
+            P._harmonic_ptp(ds["normal_load"].sel(wheel=w).values[m], ds["time"].values[m], f0)
+            * P.G
+            / 1e3
+        )
     return res
 
 
@@ -129,8 +145,15 @@ def pads(full: bool = True):
     m_half = base["sleeper"]["mass"] / 2.0  # the sleeper's share under one rail seat
     for name, change in (
         ("per_seat", {}),
-        ("per_spring", {"pad": {"stiffness_vertical": 2 * pad["stiffness_vertical"],
-                                "damping_vertical": 2 * pad["damping_vertical"]}}),
+        (
+            "per_spring",
+            {
+                "pad": {
+                    "stiffness_vertical": 2 * pad["stiffness_vertical"],
+                    "damping_vertical": 2 * pad["damping_vertical"],
+                }
+            },
+        ),
     ):
         sc = base.replace(**change) if change else base
         t0 = time.time()
@@ -145,16 +168,32 @@ def pads(full: bool = True):
             table3=tab,
             table3_raw=P.acceleration_table(ds, harmonic=False),
             sleeper_over_rail=[tab["vertical"][6] / tab["vertical"][j] for j in (2, 3)],
-            ballast_over_sleeper=[tab["vertical"][7] / tab["vertical"][6],
-                                  tab["vertical"][8] / tab["vertical"][6]],
+            ballast_over_sleeper=[
+                tab["vertical"][7] / tab["vertical"][6],
+                tab["vertical"][8] / tab["vertical"][6],
+            ],
             seat_transmissibility_741=transmissibility(k, c, m_half, 741.0),
             dN_kN=dn(ds),
             steady=P.steady_curving(ds),
         )
 
 
-FIXED = (300.0, 400.0, 500.0, 600.0, 700.0, 741.0, 800.0, 900.0, 1000.0, 1100.0, 1200.0, 1300.0,
-         1400.0, 1500.0)
+FIXED = (
+    300.0,
+    400.0,
+    500.0,
+    600.0,
+    700.0,
+    741.0,
+    800.0,
+    900.0,
+    1000.0,
+    1100.0,
+    1200.0,
+    1300.0,
+    1400.0,
+    1500.0,
+)
 
 
 def _wheel_window(ds, w, x0, before=0.3, after=1.2):
@@ -165,8 +204,10 @@ def _wheel_window(ds, w, x0, before=0.3, after=1.2):
 
 def dents():
     """Dent response spectra and transfers, tangent and circle, three lengths."""
-    places = {"tangent": (4.0, {"start": 1.5, "end": 8.0, "wear": False}),
-              "circle": (100.0, {"start": 96.0, "end": 104.4, "wear": False})}
+    places = {
+        "tangent": (4.0, {"start": 1.5, "end": 8.0, "wear": False}),
+        "circle": (100.0, {"start": 96.0, "end": 104.4, "wear": False}),
+    }
     base = railcorr.load_scenario("jin2006-dent")
     v = float(base["operation"]["speed"])
     for place, (x_dent, span) in places.items():
@@ -177,8 +218,10 @@ def dents():
             out = {}
             for w in (1, 2, 3, 4):
                 m = _wheel_window(ds, w, x_dent)
-                x = ds["normal_load"].sel(wheel=w).values[m] - \
-                    smooth["normal_load"].sel(wheel=w).values[m]
+                x = (
+                    ds["normal_load"].sel(wheel=w).values[m]
+                    - smooth["normal_load"].sel(wheel=w).values[m]
+                )
                 t = ds["time"].values[m]
                 dt = float(np.median(np.diff(t)))
                 nfft = 1 << 16

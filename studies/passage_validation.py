@@ -77,8 +77,11 @@ def depths():
         emit(f"stretch_{d * 1e3:g}mm", table3=table3(ds), loads=loads(ds))
     # raw content with a 20 kHz band (0.02 ms samples) at 0.01 mm
     sc = railcorr.load_scenario("jin2006").replace(
-        numerics={"output_bandwidth": 20000.0, "output_interval": 2e-5,
-                  "output_interval_wear_zone": 2e-5}
+        numerics={
+            "output_bandwidth": 20000.0,
+            "output_interval": 2e-5,
+            "output_interval_wear_zone": 2e-5,
+        }
     )
     ds = railcorr.run(sc, **STRETCH)
     emit("stretch_0.01mm_20kHz", raw_20kHz=P.acceleration_table(ds, harmonic=False, f_max=None))
@@ -101,8 +104,10 @@ def dent():
         for w in (1, 2, 3, 4):
             ws = 1 if w <= 2 else 2
             m = np.asarray(P.wear_zone_mask(ds, ws))
-            x = (ds["normal_load"].sel(wheel=w).values[m]
-                 - smooth["normal_load"].sel(wheel=w).values[m])
+            x = (
+                ds["normal_load"].sel(wheel=w).values[m]
+                - smooth["normal_load"].sel(wheel=w).values[m]
+            )
             t = ds["time"].values[m]
             dt = float(np.median(np.diff(t)))
             x = x - x.mean()
@@ -127,8 +132,11 @@ def wavelengths():
         for w in (1, 2, 3, 4):
             ws = 1 if w <= 2 else 2
             m = np.asarray(P.wear_zone_mask(ds, ws))
-            dn.append(P._harmonic_ptp(ds["normal_load"].sel(wheel=w).values[m],
-                                      ds["time"].values[m], f0) * P.G / 1e3)
+            dn.append(
+                P._harmonic_ptp(ds["normal_load"].sel(wheel=w).values[m], ds["time"].values[m], f0)
+                * P.G
+                / 1e3
+            )
         emit(f"wavelength_{lam * 1e3:g}mm", table3=tab, dN_kN=dn, f0=f0)
 
 

@@ -280,9 +280,7 @@ def gather(run_dir: Path, ck: Checkpoint, sc: Scenario, interrupted: bool) -> xr
     with contextlib.ExitStack() as files:
         parts = []
         for rel, _ in ck.files:
-            p = files.enter_context(
-                xr.open_dataset(run_dir / rel, engine="h5netcdf", cache=False)
-            )
+            p = files.enter_context(xr.open_dataset(run_dir / rel, engine="h5netcdf", cache=False))
             keep = [v for v in (*PER_PASSAGE, "wheelset_distance", "rail_initial_depth") if v in p]
             parts.append(p[keep].assign_attrs(p.attrs))
         return evolution_dataset(parts, sc, interrupted=interrupted).load()
