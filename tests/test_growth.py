@@ -446,3 +446,17 @@ def test_the_growth_command_refuses_bad_input_in_one_line(tmp_path, old, new, me
     lines = [ln for ln in (r.stderr + r.stdout).splitlines() if ln.strip()]
     assert len(lines) == 1 and message in lines[0], lines
     assert "Traceback" not in r.stderr
+
+
+@needs_engine
+def test_runs_side_by_side_give_bitwise_the_runs_one_after_another():
+    # growth(workers=2) runs +R and -R at once (threads: the engine releases the GIL; each run
+    # its own engine, the contact table built once and shared): every variable bitwise that of
+    # workers=1. A bad count is refused before any run.
+    a = growth(small(), seeds=[1], workers=1, **RANGE)
+    b = growth(small(), seeds=[1], workers=2, **RANGE)
+    assert set(a.variables) == set(b.variables)
+    for v in a.variables:
+        assert np.asarray(a[v]).tobytes() == np.asarray(b[v]).tobytes(), v
+    with pytest.raises(RailcorrError, match="workers = 0"):
+        growth(small(), seeds=[1], workers=0, **RANGE)

@@ -163,6 +163,14 @@ def growth(
         float | None,
         typer.Option(help="Bogie distance along the track where each passage stops (m)."),
     ] = None,
+    workers: Annotated[
+        int | None,
+        typer.Option(
+            min=1,
+            help="Runs at a time (default: the machine's cores, at most the number of runs; "
+            "the results are bitwise the same on any count).",
+        ),
+    ] = None,
 ) -> None:
     """Growth-rate spectrum: from the scenario's seeded broadband roughness (or its
     single-wavelength corrugation), passages with wear; per one-third-octave band of wavelength
@@ -181,6 +189,7 @@ def growth(
         receptance=receptance,
         start=start,
         end=end,
+        workers=workers,
     )
 
 

@@ -23,8 +23,11 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import tempfile
+import threading
 from collections.abc import Callable, Sequence
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -478,6 +481,7 @@ def growth(
     table: tuple[float, int, float, int] | None = None,
     receptance: bool = False,
     progress: Callable[[str, int, float], object] | None = None,
+    workers: int | None = None,
 ) -> xr.Dataset:
     """The growth-rate spectrum (kind ``growth``): per seed of the ``[roughness]`` spectrum
     (default: the scenario's seed and the next two; one if the roughness is not seeded, e.g. a
@@ -487,7 +491,11 @@ def growth(
     one-third-octave band of wavelength with centres in `bands` (m), the growth rate, phase and
     shift per wheel and rail (``spectrum_of``). ``receptance``: also compute the track's
     receptance for its peaks and the coupled wheel/track resonances (``track_marks``).
-    ``progress(run_label, passage, fraction)``."""
+    ``progress(run_label, passage, fraction)``, from the thread of that run. ``workers``: runs
+    at a time (threads: the engine releases the GIL; default the machine's cores, at most the
+    number of runs); each run is its own engine and bitwise the same on any count. A
+    KeyboardInterrupt stops the runs in flight at their next progress call and is raised
+    again."""
     sc = load_scenario(scenario)
     _check(sc)
     if passages < 1:
@@ -524,13 +532,37 @@ def growth(
             f'method = "{method}": must be one of {", ".join(repr(m) for m in METHODS)}'
         )
     kw = {"start": start, "end": end, "table": table}
+    if workers is not None and (int(workers) != workers or workers < 1):
+        raise RailcorrError(f"workers = {workers}: must be an integer >= 1")
+    stop = threading.Event()
 
     def run(label: str, s: Scenario) -> xr.Dataset:
-        cb = None if progress is None else (lambda p, f, _s: progress(label, p, f))
+        def cb(p: int, f: float, _s: float) -> bool:
+            if progress is not None:
+                progress(label, p, f)
+            return not stop.is_set()
+
         ev = evolve(s, passages, progress=cb, **kw)
         if ev.attrs.get("interrupted"):
             raise RailcorrError(f"the {label} run was stopped: no growth spectrum")
         return ev
+
+    def run_all(jobs: list[tuple[str, Scenario]]) -> list[xr.Dataset]:
+        """The runs of `jobs` (label, scenario), `workers` at a time, in order. The runs share
+        nothing (each its own engine; the engine's thread pool is the process's)."""
+        n = min(len(jobs), int(workers or os.cpu_count() or 1))
+        if n <= 1:
+            return [run(label, s) for label, s in jobs]
+        with ThreadPoolExecutor(max_workers=n, thread_name_prefix="growth-run") as pool:
+            futures = [pool.submit(run, label, s) for label, s in jobs]
+            try:
+                return [f.result() for f in futures]
+            except BaseException:
+                # Ctrl-C (or a failed run): the others stop at their next progress call
+                stop.set()
+                for f in futures:
+                    f.cancel()
+                raise
 
     runs = []
     label = (lambda seed: f"seed {seed}") if seeded else (lambda seed: "run")
@@ -541,22 +573,28 @@ def growth(
         track = cv["tangent_length"] + cv["transition_length"] + cv["circular_length"]
         # the wheels stay within 10 m of the bogie (the engine's roughness table has the same)
         reach = (0.0 if start is None else start - 10.0, (track if end is None else end) + 10.0)
-        negative = []
         with tempfile.TemporaryDirectory(prefix="railcorr-growth-") as tmp:
+            jobs, signed = [], []
             for seed in seeds:
                 s = sc.replace(roughness={"seed": seed}) if seeded else sc
                 plus, minus = signed_irregularity(s, Path(tmp) / f"seed-{seed}", reach)
-                runs.append((seed, plus, run(f"{label(seed)}, +R", plus)))
-                negative.append((minus, run(f"{label(seed)}, -R", minus)))
+                jobs += [(f"{label(seed)}, +R", plus), (f"{label(seed)}, -R", minus)]
+                signed.append((seed, plus, minus))
+            evs = run_all(jobs)
+            runs = [(seed, plus, evs[2 * i]) for i, (seed, plus, _) in enumerate(signed)]
+            negative = [(minus, evs[2 * i + 1]) for i, (_, _, minus) in enumerate(signed)]
             # the files are read back for R: the dataset is made while they exist
             return growth_dataset(sc, runs, None, negative=negative, **opts)
+    jobs = []
     for seed in seeds:
         s = sc.replace(roughness={"seed": seed}) if seeded else sc
-        runs.append((seed, s, run(label(seed), s)))
-    ref = None
+        jobs.append((label(seed), s))
     if method == "reference":
         smooth = sc.replace(roughness={"kind": "none"}, corrugation={"kind": "none"})
-        ref = run("smooth-rail reference", smooth)
+        jobs.append(("smooth-rail reference", smooth))
+    evs = run_all(jobs)
+    runs = [(seed, s, ev) for seed, (_, s), ev in zip(seeds, jobs, evs, strict=False)]
+    ref = evs[-1] if method == "reference" else None
     return growth_dataset(sc, runs, ref, **opts)
 
 

@@ -351,7 +351,8 @@ def _growth_run(sc: Scenario, options: dict[str, Any]) -> xr.Dataset:
         kw["method"] = str(options["method"])
     if options.get("table") is not None:
         kw["table"] = tuple(options["table"])
-    return growth(sc, passages=options.get("passages") or 1, **kw)
+    # a point's runs one after another: the sweep runs its points side by side
+    return growth(sc, passages=options.get("passages") or 1, workers=1, **kw)
 
 
 def _growth_reduce(ds: xr.Dataset) -> xr.Dataset:

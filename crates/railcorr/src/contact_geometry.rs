@@ -27,6 +27,7 @@ use crate::hertz;
 use crate::profiles::{Profile, ProfileError, ProfileKind};
 use crate::Scenario;
 use rayon::prelude::*;
+use std::sync::Mutex;
 
 /// Gauge is measured this far below the rail top (EN 13848-1; the benchmark's 14 mm).
 pub const GAUGE_MEASURING_DEPTH: f64 = 0.014;
@@ -938,8 +939,51 @@ impl Default for TableOptions {
     }
 }
 
+/// What a contact table depends on, exactly (`ContactTable::shared`): the bits of the numbers
+/// (both profiles' points, the placement, the Hertz constants, the options) and the profiles'
+/// names and sources (the table's description).
+#[derive(Debug, PartialEq)]
+struct TableKey {
+    bits: Vec<u64>,
+    names: String,
+}
+
+impl TableKey {
+    fn new(g: &WheelsetGeometry, o: &TableOptions) -> Self {
+        let mut bits = Vec::new();
+        for p in [&g.wheel, &g.rail] {
+            let (y, z) = p.points();
+            bits.push(y.len() as u64);
+            bits.extend(y.iter().chain(z).map(|v| v.to_bits()));
+        }
+        bits.extend(
+            [
+                g.nominal_rolling_radius,
+                g.gauge,
+                g.rail_inclination,
+                g.back_to_back,
+                g.rail_origin_y,
+                g.wheel_origin_u,
+                g.flange_zone_y,
+                g.youngs_star,
+                g.poisson,
+                o.y_max,
+                o.yaw_max,
+            ]
+            .iter()
+            .map(|v| v.to_bits()),
+        );
+        bits.extend([o.ny as u64, o.npsi as u64, g.split_index as u64]);
+        let names = format!(
+            "{}|{}|{}|{}",
+            g.wheel.name, g.wheel.source, g.rail.name, g.rail.source
+        );
+        TableKey { bits, names }
+    }
+}
+
 /// Rigid contact geometry tabulated over lateral shift and yaw, built once, for the time loop.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct ContactTable {
     y0: f64,
     dy: f64,
@@ -1002,6 +1046,38 @@ impl ContactTable {
                 geometry.wheel.name, geometry.rail.name, geometry.wheel.source
             ),
         })
+    }
+
+    /// The table of `geometry` over `options`, built once per process and reused by every
+    /// engine of the same wheel, rail and options (the growth spectrum's +R / -R runs and seeds,
+    /// the points of a sweep on one worker; the default table takes 6-8 s of a 2-core machine).
+    /// Keyed by everything the table depends on — the bits of both profiles' points, the
+    /// placement, the Hertz constants and the options, and the profiles' names and sources —
+    /// compared in full (no hash); the last `TABLES_KEPT` are kept. A table is a deterministic
+    /// function of its key, so a reused one is bitwise the one a build would give. Two engines
+    /// asking at once for the same table: one builds it, the other waits for it.
+    pub fn shared(
+        geometry: &WheelsetGeometry,
+        options: &TableOptions,
+    ) -> Result<Self, GeometryError> {
+        const TABLES_KEPT: usize = 4;
+        static KEPT: Mutex<Vec<(TableKey, ContactTable)>> = Mutex::new(Vec::new());
+        let key = TableKey::new(geometry, options);
+        // a panic while building leaves nothing half-made in the list: carry on with it
+        let mut kept = KEPT.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(i) = kept.iter().position(|(k, _)| *k == key) {
+            let entry = kept.remove(i);
+            let table = entry.1.clone();
+            kept.push(entry); // the most recently used last
+            return Ok(table);
+        }
+        let o = options;
+        let table = Self::new(geometry, o.y_max, o.ny, o.yaw_max, o.npsi)?;
+        if kept.len() >= TABLES_KEPT {
+            kept.remove(0);
+        }
+        kept.push((key, table.clone()));
+        Ok(table)
     }
 
     /// Whether (y, psi) is inside the table (outside, `lookup` clamps to its edge).
@@ -1165,6 +1241,38 @@ mod tests {
         assert!((p.rolling_radius - q.rolling_radius).abs() < 1e-8);
         assert!((p.contact_angle - q.contact_angle).abs() < 1e-6);
         assert!((p.track_y + q.track_y).abs() < 1e-7);
+    }
+
+    #[test]
+    fn a_shared_table_is_the_one_a_build_gives_and_is_kept_per_geometry_and_options() {
+        // ContactTable::shared reuses a table only for the same profiles, placement, Hertz
+        // constants and options: bitwise the table `new` builds, for each of them
+        let g = bench_geometry();
+        let o = TableOptions {
+            y_max: 4e-3,
+            ny: 21,
+            yaw_max: 10e-3,
+            npsi: 3,
+        };
+        let built = ContactTable::new(&g, o.y_max, o.ny, o.yaw_max, o.npsi).unwrap();
+        assert_eq!(ContactTable::shared(&g, &o).unwrap(), built);
+        assert_eq!(ContactTable::shared(&g, &o).unwrap(), built); // the kept one
+        let narrower = TableOptions { y_max: 3e-3, ..o };
+        let t = ContactTable::shared(&g, &narrower).unwrap();
+        assert_eq!(t, ContactTable::new(&g, 3e-3, 21, 10e-3, 3).unwrap());
+        assert_ne!(t, built);
+        // another gauge: another placement, another table
+        let w = Profile::builtin("S1002").unwrap();
+        let r = Profile::builtin("UIC60").unwrap();
+        let g2 =
+            WheelsetGeometry::new(&w, &r, 1.437, 1.0 / 40.0, 1.360, 0.460, 8.2e10, 0.28).unwrap();
+        let t2 = ContactTable::shared(&g2, &o).unwrap();
+        assert_eq!(
+            t2,
+            ContactTable::new(&g2, o.y_max, o.ny, o.yaw_max, o.npsi).unwrap()
+        );
+        assert_ne!(t2, built);
+        assert_eq!(ContactTable::shared(&g, &o).unwrap(), built);
     }
 
     #[test]

@@ -352,7 +352,7 @@ impl CoupledParts {
         let excitation = Excitation::from_scenario(sc)?;
         let geo = WheelsetGeometry::from_scenario(sc)?;
         let torsion_centre = geo.rail_torsion_centre(sc.rail.torsion_centre_to_head)?;
-        let table = ContactTable::new(&geo, table.y_max, table.ny, table.yaw_max, table.npsi)?;
+        let table = ContactTable::shared(&geo, table)?;
         Ok(CoupledParts {
             vehicle,
             track,

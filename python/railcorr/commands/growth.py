@@ -29,6 +29,7 @@ def growth_command(
     receptance: bool = True,
     start: float | None = None,
     end: float | None = None,
+    workers: int | None = None,
 ) -> xr.Dataset:
     kw = {} if bands is None else {"bands": bands}
     with Progress(
@@ -39,10 +40,12 @@ def growth_command(
         console=console,
         transient=True,
     ) as bar:
-        task = bar.add_task("growth", total=1.0)
+        tasks: dict[str, int] = {}  # one bar per run: the runs go side by side (workers)
 
         def progress(label: str, passage: int, fraction: float) -> None:
-            bar.update(task, description=f"{label}, passage {passage}", completed=fraction)
+            if label not in tasks:
+                tasks[label] = bar.add_task(label, total=1.0)
+            bar.update(tasks[label], description=f"{label}, passage {passage}", completed=fraction)
 
         ds = growth(
             scenario,
@@ -53,6 +56,7 @@ def growth_command(
             start=start,
             end=end,
             progress=progress,
+            workers=workers,
             **kw,
         )
     out = Path(out)
