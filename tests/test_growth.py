@@ -460,3 +460,46 @@ def test_runs_side_by_side_give_bitwise_the_runs_one_after_another():
         assert np.asarray(a[v]).tobytes() == np.asarray(b[v]).tobytes(), v
     with pytest.raises(RailcorrError, match="workers = 0"):
         growth(small(), seeds=[1], workers=0, **RANGE)
+
+
+@needs_engine
+def test_ctrl_c_stops_the_runs_side_by_side_without_a_traceback(tmp_path):
+    # `railcorr growth` with its two runs side by side (the default on 2 cores or more), 20
+    # passages each (minutes): SIGINT a few seconds in (engines being built or running) stops
+    # both at their next progress call, within a minute (measured 0.5-2 s); exit 130, no
+    # traceback, no growth.nc.
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    scen = tmp_path / "small.toml"
+    scen.write_text(SMALL_TOML)
+    out = tmp_path / "out"
+    args = [sys.executable, "-m", "railcorr.cli", "growth", str(scen), "-o", str(out)]
+    args += ["--seed", "1", "--band-max", "0.1", "--start", "98.5", "--end", "101.8"]
+    tmp = tmp_path / "tmp"  # where growth writes its +R / -R files just before the runs start
+    tmp.mkdir()
+    p = subprocess.Popen(
+        [*args, "--no-receptance", "--workers", "2", "--passages", "20"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env={**os.environ, "TMPDIR": str(tmp)},
+    )
+    try:
+        t0 = time.time()
+        while not list(tmp.glob("railcorr-growth-*/seed-1/minus_file_low.txt")):
+            assert p.poll() is None, p.communicate()
+            assert time.time() - t0 < 120
+            time.sleep(0.05)
+        time.sleep(2.0)  # the two engines being built or running
+        assert p.poll() is None, p.communicate()
+        p.send_signal(signal.SIGINT)
+        _, err = p.communicate(timeout=60)
+    finally:
+        p.kill()
+    assert p.returncode == 130, err
+    assert "Traceback" not in err
+    assert not (out / "growth.nc").exists()
