@@ -549,10 +549,10 @@ def growth(
 
     def run_all(jobs: list[tuple[str, Scenario]]) -> list[xr.Dataset]:
         """The runs of `jobs` (label, scenario), `workers` at a time, in order. The runs share
-        nothing (each its own engine; the engine's thread pool is the process's)."""
-        n = min(len(jobs), int(workers or os.cpu_count() or 1))
-        if n <= 1:
-            return [run(label, s) for label, s in jobs]
+        nothing (each its own engine; the engine's thread pool is the process's). Always in
+        threads, one at a time too: a signal then reaches this (main) thread, not an engine's
+        progress call, and stops every run the same way on any count."""
+        n = max(1, min(len(jobs), int(workers or os.cpu_count() or 1)))
         with ThreadPoolExecutor(max_workers=n, thread_name_prefix="growth-run") as pool:
             futures = [pool.submit(run, label, s) for label, s in jobs]
             try:
@@ -564,7 +564,6 @@ def growth(
                     f.cancel()
                 raise
 
-    runs = []
     label = (lambda seed: f"seed {seed}") if seeded else (lambda seed: "run")
     opts = {"bands": (lo, hi), "receptance": receptance}
     if method == "antisymmetric":
