@@ -503,3 +503,31 @@ def test_ctrl_c_stops_the_runs_side_by_side_without_a_traceback(tmp_path):
     assert p.returncode == 130, err
     assert "Traceback" not in err
     assert not (out / "growth.nc").exists()
+
+
+def test_a_failing_run_stops_the_others_and_its_error_is_the_one_said(monkeypatch):
+    # runs side by side: when one fails, the others are stopped at their next progress call
+    # (not run to their end) and the failure's own error is raised, not a stopped run's
+    import importlib
+    import time
+
+    gmod = importlib.import_module("railcorr.growth")
+    seen = []
+
+    def fake_evolve(s, passages, progress=None, **kw):
+        if "minus" in s.to_dict()["roughness"]["file_low"]:
+            time.sleep(0.2)
+            raise RailcorrError("the -R run failed here")
+        t0 = time.time()
+        while progress(1, 0.5, 100.0) is not False:  # the +R run: on until told to stop
+            time.sleep(0.01)
+            if time.time() - t0 > 20.0:  # not told: end (the test fails, it does not hang)
+                seen.append("not stopped")
+                raise RailcorrError("the +R run was never stopped")
+        seen.append("stopped")
+        raise RailcorrError("the run was stopped before its first passage was complete")
+
+    monkeypatch.setattr(gmod, "evolve", fake_evolve)
+    with pytest.raises(RailcorrError, match="the -R run failed here"):
+        growth(small(), seeds=[1], workers=2, **RANGE)
+    assert seen == ["stopped"]

@@ -27,7 +27,7 @@ import os
 import tempfile
 import threading
 from collections.abc import Callable, Sequence
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import FIRST_EXCEPTION, ThreadPoolExecutor, wait
 from pathlib import Path
 
 import numpy as np
@@ -556,13 +556,21 @@ def growth(
         with ThreadPoolExecutor(max_workers=n, thread_name_prefix="growth-run") as pool:
             futures = [pool.submit(run, label, s) for label, s in jobs]
             try:
-                return [f.result() for f in futures]
+                done, _ = wait(futures, return_when=FIRST_EXCEPTION)
             except BaseException:
-                # Ctrl-C (or a failed run): the others stop at their next progress call
+                # Ctrl-C: the runs stop at their next progress call (the pool waits for them)
                 stop.set()
                 for f in futures:
                     f.cancel()
                 raise
+            failed = [f.exception() for f in futures if f in done and f.exception() is not None]
+            if failed:
+                # a run failed: the others stop, and its error is the one said
+                stop.set()
+                for f in futures:
+                    f.cancel()
+                raise failed[0]
+            return [f.result() for f in futures]
 
     label = (lambda seed: f"seed {seed}") if seeded else (lambda seed: "run")
     opts = {"bands": (lo, hi), "receptance": receptance}
