@@ -46,8 +46,9 @@ output_interval = 1e-4
 output_interval_wear_zone = 1e-4
 """
 
-# The small study of tests/test_growth.py (small()): 20 modes per direction, a 0.25 m wear zone
-# at 100 m along the track (90 m into the transition), a 15 x 29 contact grid of 1.2 mm.
+# The evolution points' study: examples/growth/short_zone.toml's track, zone and grid (20 modes
+# per direction, a 0.25 m wear zone at 100 m along the track, 10 m into the circle, a 15 x 29
+# contact grid of 1.2 mm) on the preset's 30 mm corrugation, whose depth the sweep varies.
 SMALL_SCENARIO = """preset = "jin2006"
 [track_model]
 modes_vertical = 20
@@ -64,17 +65,10 @@ grid_dx = 1.2e-3
 grid_dy = 1.2e-3
 """
 
+# The growth points' study: the small study of tests/test_growth.py, as the example file.
 GROWTH_SCENARIO = (
-    SMALL_SCENARIO
-    + """[corrugation]
-kind = "none"
-[roughness]
-kind = "spectrum"
-wavelength_min = 0.01
-wavelength_max = 0.1
-seed = 1
-"""
-)
+    Path(__file__).resolve().parents[1] / "examples" / "growth" / "short_zone.toml"
+).read_text()
 
 CASES = {
     "passage": (

@@ -8,6 +8,8 @@ grid; 1.2 mm for the command's test): the roughness-driven wear (W(+R) - W(-R)) 
 the roughness, and a single wavelength on one rail, its wheelbase term averaged out, grows at the
 rate the broadband spectrum gives its band."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 import railcorr
@@ -145,17 +147,15 @@ wavelength's, 4 standard errors of 8 seeds (the broadband roughness, larger, mov
 more): on 0.6 mm the two agree to 2 % (docs/validation.md "Growth-rate spectrum")."""
 
 
+EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "growth" / "short_zone.toml"
+"""The small study (examples/growth/short_zone.toml, also benchmarks/bench_sweep.py's): jin2006
+with 20 modes per direction, a 0.25 m wear zone at 100 m, a 15 x 29 contact grid of 1.2 mm, a
+roughness spectrum of 10-100 mm (seed 1), a coarse receptance."""
+
+
 def small(**kw):
-    base = {
-        "track_model": {"modes_vertical": 20, "modes_lateral": 20, "modes_torsion": 20},
-        "wear": {"zone_start": 90.0, "zone_length": 0.25, "passages": 1},
-        "contact": {"grid_nx": 15, "grid_ny": 29, "grid_dx": 1.2e-3, "grid_dy": 1.2e-3},
-        "corrugation": {"kind": "none"},
-        "roughness": {"kind": "spectrum", "wavelength_min": 0.01, "wavelength_max": 0.1, "seed": 1},
-    }
-    for k, v in kw.items():
-        base[k] = {**base.get(k, {}), **v}
-    return railcorr.load_scenario("jin2006").replace(**base)
+    """The small study with the sections of `kw` updated key by key."""
+    return railcorr.load_scenario(EXAMPLE).replace(**kw)
 
 
 HALF = -20 * np.log10(2.0)
@@ -350,36 +350,8 @@ def test_the_growth_file_is_drawn_and_reported(runs, tmp_path):
     assert "growth rate per passage" in text and "not resolvable" in text
 
 
-SMALL_TOML = """preset = "jin2006"
-[track_model]
-modes_vertical = 20
-modes_lateral = 20
-modes_torsion = 20
-[wear]
-zone_start = 90.0
-zone_length = 0.25
-passages = 1
-[contact]
-grid_nx = 15
-grid_ny = 29
-grid_dx = 1.2e-3
-grid_dy = 1.2e-3
-[corrugation]
-kind = "none"
-[roughness]
-kind = "spectrum"
-wavelength_min = 0.01
-wavelength_max = 0.1
-seed = 1
-[receptance]
-spans = 8
-modes_vertical = 20
-modes_lateral = 20
-modes_torsion = 40
-modes_natural = 20
-frequency_step = 50.0
-"""
-"""small() as a scenario file, with a coarse receptance (the coupled resonances' path)."""
+SMALL_TOML = EXAMPLE.read_text()
+"""small() as a scenario file (its coarse receptance: the coupled resonances' path)."""
 
 
 def _cli(*args):
