@@ -459,6 +459,9 @@ def test_ctrl_c_stops_the_runs_side_by_side_without_a_traceback(tmp_path):
         stderr=subprocess.PIPE,
         text=True,
         env={**os.environ, "TMPDIR": str(tmp)},
+        # Python installs its KeyboardInterrupt handler only if SIGINT is not ignored at its
+        # start; a suite started in the background (`nohup ... &`) passes SIG_IGN down
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
     )
     try:
         t0 = time.time()
