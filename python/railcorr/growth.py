@@ -557,20 +557,17 @@ def growth(
             futures = [pool.submit(run, label, s) for label, s in jobs]
             try:
                 done, _ = wait(futures, return_when=FIRST_EXCEPTION)
+                failed = [f.exception() for f in futures if f in done and f.exception()]
+                if failed:
+                    raise failed[0]  # the run that failed first: its error is the one said
+                return [f.result() for f in futures]
             except BaseException:
-                # Ctrl-C: the runs stop at their next progress call (the pool waits for them)
+                # a failed run or Ctrl-C: the others stop at their next progress call (the
+                # pool waits for them)
                 stop.set()
                 for f in futures:
                     f.cancel()
                 raise
-            failed = [f.exception() for f in futures if f in done and f.exception() is not None]
-            if failed:
-                # a run failed: the others stop, and its error is the one said
-                stop.set()
-                for f in futures:
-                    f.cancel()
-                raise failed[0]
-            return [f.result() for f in futures]
 
     label = (lambda seed: f"seed {seed}") if seeded else (lambda seed: "run")
     opts = {"bands": (lo, hi), "receptance": receptance}
