@@ -131,14 +131,8 @@ impl Evolution {
             self.engine.scenario.wear.passages_per_step,
         )?;
         d.set_item("reused", pw.reused)?;
-        d.set_item(
-            "wear_x",
-            (0..nx).map(|i| g.x(i)).collect::<Vec<_>>().into_pyarray(py),
-        )?;
-        d.set_item(
-            "wear_y",
-            (0..ny).map(|j| g.y(j)).collect::<Vec<_>>().into_pyarray(py),
-        )?;
+        d.set_item("wear_x", g.xs().into_pyarray(py))?;
+        d.set_item("wear_y", g.ys().into_pyarray(py))?;
         let cube = |v: Vec<f64>, n0: usize| -> PyResult<Bound<'py, PyAny>> {
             Ok(v.into_pyarray(py).reshape(vec![n0, nx, ny])?.into_any())
         };

@@ -222,8 +222,7 @@ impl Evolution {
     /// passage is added to (the paper's Figs. 18 and 23 show the two together).
     pub fn initial_depth(&self) -> [Vec<f64>; 2] {
         let g = &self.surface.grid;
-        let x: Vec<f64> = (0..g.nx).map(|i| g.x(i)).collect();
-        let y: Vec<f64> = (0..g.ny).map(|j| g.y(j)).collect();
+        let (x, y) = (g.xs(), g.ys());
         [0, 1].map(|rail| self.excitation.initial_vertical_on(rail, &x, &y))
     }
 

@@ -77,6 +77,16 @@ impl SurfaceGrid {
         self.y0 + j as f64 * self.dy
     }
 
+    /// The positions of the nodes along the track, m (`x(i)` for every i).
+    pub fn xs(&self) -> Vec<f64> {
+        (0..self.nx).map(|i| self.x(i)).collect()
+    }
+
+    /// The lateral coordinates of the nodes, m (`y(j)` for every j).
+    pub fn ys(&self) -> Vec<f64> {
+        (0..self.ny).map(|j| self.y(j)).collect()
+    }
+
     /// Surface area of node (., j)'s cell, m^2.
     #[inline]
     pub fn cell_area(&self, j: usize) -> f64 {
