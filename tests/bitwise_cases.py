@@ -97,7 +97,8 @@ CASES = {
 
 def fingerprint(ds) -> dict:
     """Each variable's dtype, shape, SHA-256 of its bytes and maximum absolute value, and the
-    Dataset's attributes (long texts by their SHA-256; the timings of the run, the program's version and the scenario file's path excluded)."""
+    Dataset's attributes (long texts by their SHA-256; the timings of the run, the program's
+    version and the scenario file's path excluded)."""
     out = {"variables": {}, "attrs": {}}
     for name in sorted(set(ds.data_vars) | set(ds.coords)):
         v = np.ascontiguousarray(ds[name].values)
