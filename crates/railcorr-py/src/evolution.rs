@@ -1,4 +1,4 @@
-//! Binding of the evolution study (`railcorr::evolution`). Conversions only: a passage runs with
+//! Binding of the evolution study (`railcorr::wear::evolution`). Conversions only: a passage runs with
 //! the GIL released; the state between passages goes to Python as bytes and comes back through
 //! `Evolution.restore`. The dict keys, shapes and units are listed in
 //! /work/notes/evolution-api.md and in the user guide.
@@ -6,9 +6,9 @@
 use numpy::{IntoPyArray, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict};
-use railcorr::contact_geometry::TableOptions;
-use railcorr::evolution::{Evolution as Engine, EvolutionOptions};
-use railcorr::passage::PassageOptions;
+use railcorr::dynamics::passage::PassageOptions;
+use railcorr::geometry::contact_geometry::TableOptions;
+use railcorr::wear::evolution::{Evolution as Engine, EvolutionOptions};
 
 fn options(
     start: Option<f64>,

@@ -2,7 +2,7 @@
 
 use numpy::{IntoPyArray, PyArrayMethods, PyReadonlyArray1};
 use pyo3::prelude::*;
-use railcorr::excitation::Excitation;
+use railcorr::surface::excitation::Excitation;
 
 /// The initial vertical irregularity (m, material missing > 0) of engine rail `rail` (0 left,
 /// 1 right) of the scenario (JSON text) on the grid `s` (m along the track) x `y` (m across the

@@ -4,9 +4,12 @@
 use numpy::{IntoPyArray, PyArrayMethods, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use railcorr::contact_geometry::{ContactPoint, ContactTable, WheelsetContact, WheelsetGeometry};
-use railcorr::profiles::{Profile, ProfileKind};
-use railcorr::{creep_forces, creep_table};
+use railcorr::creep::she::ShenHedrickElkins;
+use railcorr::creep::{table as creep_table, CreepForceLaw, CreepModel, CreepPatch};
+use railcorr::geometry::contact_geometry::{
+    ContactPoint, ContactTable, WheelsetContact, WheelsetGeometry,
+};
+use railcorr::geometry::profiles::{Profile, ProfileKind};
 
 fn kind_of(kind: &str) -> PyResult<ProfileKind> {
     match kind {
@@ -292,18 +295,16 @@ fn creep_forces_she(
     poisson: f64,
     friction: f64,
 ) -> PyResult<(f64, f64, f64, f64)> {
-    let f = creep_forces::shen_hedrick_elkins(
-        xi,
-        eta,
-        phi,
+    let p = CreepPatch::checked(
+        [xi, eta, phi],
         normal_load,
-        a,
-        b,
+        [a, b],
         shear_modulus,
         poisson,
         friction,
     )
     .map_err(crate::engine_err)?;
+    let f = ShenHedrickElkins.forces(&p);
     Ok((f.fx, f.fy, f.mz, f.saturation))
 }
 
@@ -311,7 +312,7 @@ fn creep_forces_she(
 /// loads (or builds and caches) the table for `poisson`.
 #[pyclass(name = "CreepModel", module = "railcorr._core", frozen)]
 struct PyCreepModel {
-    inner: creep_forces::CreepModel,
+    inner: CreepModel,
 }
 
 #[pymethods]
@@ -319,7 +320,7 @@ impl PyCreepModel {
     #[new]
     fn new(py: Python<'_>, name: &str, poisson: f64) -> PyResult<Self> {
         let inner = py
-            .detach(|| creep_forces::CreepModel::from_name(name, poisson))
+            .detach(|| CreepModel::from_name(name, poisson))
             .map_err(crate::engine_err)?;
         Ok(PyCreepModel { inner })
     }
@@ -344,20 +345,16 @@ impl PyCreepModel {
         poisson: f64,
         friction: f64,
     ) -> PyResult<(f64, f64, f64, f64)> {
-        let f = self
-            .inner
-            .forces_checked(
-                xi,
-                eta,
-                phi,
-                normal_load,
-                a,
-                b,
-                shear_modulus,
-                poisson,
-                friction,
-            )
-            .map_err(crate::engine_err)?;
+        let p = CreepPatch::checked(
+            [xi, eta, phi],
+            normal_load,
+            [a, b],
+            shear_modulus,
+            poisson,
+            friction,
+        )
+        .map_err(crate::engine_err)?;
+        let f = self.inner.forces(&p);
         Ok((f.fx, f.fy, f.mz, f.saturation))
     }
 }

@@ -1,11 +1,11 @@
-//! Binding of the coupled passage (`railcorr::passage`). Conversions only: the run goes with
+//! Binding of the coupled passage (`railcorr::dynamics::passage`). Conversions only: the run goes with
 //! the GIL released; the progress callback reacquires it briefly every `progress_every` steps.
 
 use numpy::{IntoPyArray, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
-use railcorr::contact_geometry::TableOptions;
-use railcorr::passage::{record, Passage, PassageOptions, OUTPUTS};
+use railcorr::dynamics::passage::{record, Passage, PassageOptions, OUTPUTS};
+use railcorr::geometry::contact_geometry::TableOptions;
 
 /// The declaration of the passage's outputs: a list of dicts (name, unit, dims, description),
 /// in row order; `dims` lists the dimension names after `time`.
@@ -69,7 +69,7 @@ fn run_passage<'py>(
 /// The dict of a passage record (the keys of `run_passage`).
 pub(crate) fn record_dict<'py>(
     py: Python<'py>,
-    rec: &railcorr::passage::PassageRecord,
+    rec: &railcorr::dynamics::passage::PassageRecord,
 ) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     let n = rec.samples();

@@ -1,9 +1,9 @@
-//! Binding of `railcorr::rolling_contact` and `railcorr::hertz`: conversions only.
+//! Binding of `railcorr::rolling_contact` and `railcorr::rolling_contact::hertz`: conversions only.
 
 use numpy::{IntoPyArray, PyArray2, PyArrayMethods, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use railcorr::hertz;
+use railcorr::rolling_contact::hertz;
 use railcorr::rolling_contact::{
     ContactProblem, ContactSolution, ContactSolver, Friction, Grid, Material, Method, Motion,
     NormalCondition, Settings, SolverPath,

@@ -3,7 +3,7 @@
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use railcorr::receptance::{self, ReceptancePoint};
+use railcorr::track::receptance::{self, ReceptancePoint};
 use railcorr::track::{RailLoad, Track, TrackParams};
 
 fn track_of(scenario_json: &str, spans: usize, modes: [usize; 3]) -> PyResult<Track> {
@@ -114,7 +114,7 @@ fn track_layout<'py>(
 /// Largest omega dt for which Zhai's method is stable.
 #[pyfunction]
 fn zhai_stability_limit(psi: f64, phi: f64) -> f64 {
-    railcorr::integrator::Zhai::stability_limit(psi, phi)
+    railcorr::dynamics::integrator::Zhai::stability_limit(psi, phi)
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

@@ -3,7 +3,7 @@
 use numpy::{IntoPyArray, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use railcorr::alignment::{Alignment, AlignmentPoint};
+use railcorr::track::alignment::{Alignment, AlignmentPoint};
 use railcorr::vehicle::Vehicle;
 
 /// The alignment of a scenario at distances `s` (m from the start of the tangent): dict of

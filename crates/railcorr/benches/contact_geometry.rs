@@ -4,7 +4,7 @@
 //! shared machine can be compared as ratios.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use railcorr::contact_geometry::{ContactTable, WheelsetContact, WheelsetGeometry};
+use railcorr::geometry::contact_geometry::{ContactTable, WheelsetContact, WheelsetGeometry};
 use railcorr::Scenario;
 
 fn bench(c: &mut Criterion) {

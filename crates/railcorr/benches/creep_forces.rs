@@ -8,8 +8,9 @@
 //! creep_forces` (criterion, then a plain timing loop with the ratios to SHE in the same run).
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use railcorr::creep_forces::{CreepModel, Fastsim};
-use railcorr::hertz::kalker_coefficients;
+use railcorr::creep::fastsim::Fastsim;
+use railcorr::creep::{CreepForceLaw, CreepModel, CreepPatch};
+use railcorr::rolling_contact::hertz::kalker_coefficients;
 use std::time::Instant;
 
 const G: f64 = 7.8125e10;
@@ -58,17 +59,14 @@ fn per_call(model: &CreepModel, reps: usize) -> f64 {
     for i in 0..reps {
         let (xi, eta, phi, n, a, b, c) = ps[i % 3];
         let d = 1.0 + 1e-6 * (i % 97) as f64;
-        let f = model.forces(
-            black_box(xi * d),
-            black_box(eta * d),
-            black_box(phi),
-            n,
-            a,
-            b,
-            G,
-            MU,
-            &c,
-        );
+        let f = model.forces(&CreepPatch {
+            creepage: [black_box(xi * d), black_box(eta * d), black_box(phi)],
+            normal_load: n,
+            semi_axes: [a, b],
+            shear_modulus: G,
+            kalker: c,
+            friction: MU,
+        });
         sink += f.fx + f.fy + f.mz;
     }
     let dt = t0.elapsed().as_secs_f64() / reps as f64;
@@ -85,7 +83,14 @@ fn bench(c: &mut Criterion) {
             bch.iter(|| {
                 i += 1;
                 let (xi, eta, phi, n, a, b, cc) = ps[i % 3];
-                black_box(m.forces(black_box(xi), eta, phi, n, a, b, G, MU, &cc))
+                black_box(m.forces(&CreepPatch {
+                    creepage: [black_box(xi), eta, phi],
+                    normal_load: n,
+                    semi_axes: [a, b],
+                    shear_modulus: G,
+                    kalker: cc,
+                    friction: MU,
+                }))
             })
         });
     }

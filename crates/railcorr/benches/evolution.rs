@@ -8,7 +8,7 @@
 //! instead of at the start of the alignment; a quick first passage for profiling the later
 //! ones).
 
-use railcorr::evolution::{Evolution, EvolutionOptions};
+use railcorr::wear::evolution::{Evolution, EvolutionOptions};
 use railcorr::Scenario;
 use std::hint::black_box;
 use std::time::Instant;

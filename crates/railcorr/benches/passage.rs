@@ -8,9 +8,10 @@
 //! anti-alias filter and the window shifts). `cargo bench -p railcorr --bench passage`.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use railcorr::contact_geometry::{ContactTable, TableOptions};
-use railcorr::creep_forces::shen_hedrick_elkins_with;
-use railcorr::passage::{Passage, PassageOptions};
+use railcorr::creep::she::ShenHedrickElkins;
+use railcorr::creep::{CreepForceLaw, CreepPatch};
+use railcorr::dynamics::passage::{Passage, PassageOptions};
+use railcorr::geometry::contact_geometry::{ContactTable, TableOptions};
 use railcorr::track::RailLoad;
 use railcorr::vehicle::WheelForce;
 use railcorr::Scenario;
@@ -124,17 +125,14 @@ fn bench(c: &mut Criterion) {
     let t_creep = time_per(reps, || {
         for j in 0..4 {
             let (a, b) = cp.semi_axes(56e3);
-            let f = shen_hedrick_elkins_with(
-                black_box(1e-3 * j as f64),
-                2e-3,
-                0.1,
-                56e3,
-                a,
-                b,
-                sys.contact.shear_modulus,
-                0.3,
-                &cp.kalker,
-            );
+            let f = ShenHedrickElkins.forces(&CreepPatch {
+                creepage: [black_box(1e-3 * j as f64), 2e-3, 0.1],
+                normal_load: 56e3,
+                semi_axes: [a, b],
+                shear_modulus: sys.contact.shear_modulus,
+                kalker: cp.kalker,
+                friction: 0.3,
+            });
             sink += f.fx;
         }
     });

@@ -5,7 +5,7 @@
 //! streaming arithmetic on this machine. `cargo bench -p railcorr --bench track_step`.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use railcorr::integrator::Zhai;
+use railcorr::dynamics::integrator::Zhai;
 use railcorr::track::{RailLoad, Track};
 use railcorr::Scenario;
 use std::time::Instant;

@@ -4,7 +4,7 @@
 //! a matrix), so that figures from a noisy shared machine can be compared as ratios.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use railcorr::alignment::Alignment;
+use railcorr::track::alignment::Alignment;
 use railcorr::vehicle::Vehicle;
 use railcorr::Scenario;
 

@@ -3,7 +3,7 @@
 //!
 //! `cargo run --release -p railcorr --example evolution_run -- [passages] [grid_ny] [cosine2d]`
 
-use railcorr::evolution::{Evolution, EvolutionOptions};
+use railcorr::wear::evolution::{Evolution, EvolutionOptions};
 use railcorr::Scenario;
 
 fn main() {

@@ -12,9 +12,9 @@
 //! difference of the wear per unit length along the rail (integrated across the head) over its
 //! peak-to-trough range, which is what the evolution accumulates (the undulation).
 
-use railcorr::evolution::{Evolution, EvolutionOptions, PassageWear};
-use railcorr::rail_surface::RailSurface;
 use railcorr::rolling_contact::{Settings, SolverPath};
+use railcorr::surface::rail_surface::RailSurface;
+use railcorr::wear::evolution::{Evolution, EvolutionOptions, PassageWear};
 use railcorr::Scenario;
 
 fn line(pw: &PassageWear, e: &Evolution, wheel: usize) -> Vec<f64> {

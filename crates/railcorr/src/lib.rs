@@ -1,30 +1,39 @@
 //! railcorr engine: the 3-D train–track model for the study of rail corrugation of Jin et al.
-//! (the paper in `shared/spec`), in pure Rust. One module per part of the model; SI units
-//! throughout. The Python package `railcorr` drives it through the binding crate.
+//! in pure Rust, SI units throughout. The Python package `railcorr` drives it through the
+//! binding crate. One folder per part of the model (docs/architecture.md draws how the data
+//! flows through them); a part uses only the parts listed before it here, which
+//! `tests/module_cycles.rs` checks:
+//!
+//! - [`error`], [`scenario`]: the input errors, and the one schema of every parameter;
+//! - [`rolling_contact`]: Hertz's closed form and Kalker's non-Hertzian rolling contact;
+//! - [`geometry`]: wheel and rail profiles, the contact geometry of a wheelset on its rails;
+//! - [`track`]: the alignment of the curve, the modal rails on sleepers and ballast, the
+//!   receptance, the moving track window;
+//! - [`surface`]: the rail running surface, its initial irregularities and accumulated wear;
+//! - [`vehicle`]: the half passenger car;
+//! - [`creep`]: the creep forces of a contact patch (Shen–Hedrick–Elkins, FASTSIM, the exact
+//!   table);
+//! - [`dynamics`]: the coupled vehicle–track system, its time integration and recording, one
+//!   passage;
+//! - [`wear`]: the non-Hertzian gap of a patch, the wear zone's transient contact and wear,
+//!   the evolution over passages.
 
-pub mod alignment;
-pub mod antialias;
-pub mod contact_geometry;
-pub mod coupled;
-pub mod creep_forces;
-pub mod creep_table;
-pub mod curving;
 pub mod error;
-pub mod evolution;
-pub mod excitation;
-pub mod hertz;
-pub mod integrator;
-pub mod passage;
-pub mod patch_gap;
-pub mod profile_arcs;
-pub mod profiles;
-pub mod rail_surface;
-pub mod receptance;
-pub mod rolling_contact;
 pub mod scenario;
+
+pub mod rolling_contact;
+
+pub mod geometry;
 pub mod track;
+
+pub mod surface;
 pub mod vehicle;
-pub mod wear_zone;
+
+pub mod creep;
+
+pub mod dynamics;
+
+pub mod wear;
 
 pub use scenario::schema::ScenarioError;
 pub use scenario::Scenario;

@@ -13,6 +13,8 @@
 //! [`ContactSolution`] as output: a step allocates nothing (a change of the rolling step rebuilds
 //! the shifted influence kernels once).
 
+pub mod hertz;
+
 pub mod fastsim;
 pub mod influence;
 pub mod normal;
@@ -116,9 +118,13 @@ impl Grid {
         material: &Material,
         normal_load: f64,
     ) -> Result<Vec<f64>, ContactError> {
-        let (cx, cy) =
-            crate::hertz::curvatures_from_semi_axes(a, b, material.youngs_star(), normal_load)
-                .map_err(|e| ContactError { message: e.message })?;
+        let (cx, cy) = crate::rolling_contact::hertz::curvatures_from_semi_axes(
+            a,
+            b,
+            material.youngs_star(),
+            normal_load,
+        )
+        .map_err(|e| ContactError { message: e.message })?;
         let mut h = vec![0.0; self.len()];
         for j in 0..self.ny {
             for i in 0..self.nx {
@@ -169,7 +175,7 @@ impl Material {
     }
     /// Johnson's E* = G/(1 - nu) (Pa), valid for the combined constants.
     pub fn youngs_star(&self) -> f64 {
-        crate::hertz::combined_modulus(self.shear_modulus, self.poisson)
+        crate::rolling_contact::hertz::combined_modulus(self.shear_modulus, self.poisson)
     }
     fn validate(&self) -> Result<(), ContactError> {
         positive("material.shear_modulus", self.shear_modulus, "Pa")?;
@@ -1662,9 +1668,11 @@ impl ContactSolver {
                 (0.5 * (xmax - xmin), 0.5 * (ymax - ymin), no.load)
             }
         };
-        let coefficients =
-            crate::hertz::kalker_coefficients((a / b).clamp(0.1, 10.0), self.material.poisson)
-                .map_err(|e| ContactError { message: e.message })?;
+        let coefficients = crate::rolling_contact::hertz::kalker_coefficients(
+            (a / b).clamp(0.1, 10.0),
+            self.material.poisson,
+        )
+        .map_err(|e| ContactError { message: e.message })?;
         let inp = fastsim::FastsimInput {
             nx: g.nx,
             ny: g.ny,
@@ -1700,19 +1708,22 @@ impl ContactSolver {
             out.deformed_distance[k] = f64::NAN;
         }
         out.approach = match pb.ellipse {
-            Some(_) => {
-                crate::hertz::curvatures_from_semi_axes(a, b, self.material.youngs_star(), load)
-                    .and_then(|(cx, cy)| {
-                        crate::hertz::hertz_from_curvatures(
-                            cx,
-                            cy,
-                            self.material.youngs_star(),
-                            load,
-                        )
-                    })
-                    .map(|h| h.approach)
-                    .unwrap_or(f64::NAN)
-            }
+            Some(_) => crate::rolling_contact::hertz::curvatures_from_semi_axes(
+                a,
+                b,
+                self.material.youngs_star(),
+                load,
+            )
+            .and_then(|(cx, cy)| {
+                crate::rolling_contact::hertz::hertz_from_curvatures(
+                    cx,
+                    cy,
+                    self.material.youngs_star(),
+                    load,
+                )
+            })
+            .map(|h| h.approach)
+            .unwrap_or(f64::NAN),
             None => out.approach,
         };
         out.iterations_normal = 0;

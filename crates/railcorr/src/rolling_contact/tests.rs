@@ -1,7 +1,7 @@
 //! Unit tests of the rolling-contact solver (the validation studies are in tests/test_contact_*.py).
 
 use super::*;
-use crate::hertz;
+use crate::rolling_contact::hertz;
 
 const G: f64 = 78.125e9;
 const NU: f64 = 0.3;

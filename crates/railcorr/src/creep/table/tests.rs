@@ -64,17 +64,14 @@ fn node_creepage(
 fn both(table: &CreepTable, aob: f64, cr: [f64; 3]) -> ([f64; 3], [f64; 3]) {
     let p = Patch::reference(aob);
     let c = hertz::kalker_coefficients(aob.clamp(0.1, 10.0), table.spec().poisson).unwrap();
-    let f = table.forces(
-        cr[0],
-        cr[1],
-        cr[2],
-        p.normal_load,
-        p.a,
-        p.b,
-        p.shear_modulus,
-        p.friction,
-        &c,
-    );
+    let f = table.forces(&CreepPatch {
+        creepage: [cr[0], cr[1], cr[2]],
+        normal_load: p.normal_load,
+        semi_axes: [p.a, p.b],
+        shear_modulus: p.shear_modulus,
+        kalker: c,
+        friction: p.friction,
+    });
     let e = exact_forces(table.spec(), p, cr).unwrap();
     let (mun, mc) = (
         p.friction * p.normal_load,
@@ -327,7 +324,14 @@ fn standard_table_matches_direct_solves_at_random_points() {
         let cr = Normalisation::new(&t.coefficients(aob), &patch).physical(v);
         let exact = exact_forces(&spec, patch, cr).unwrap();
         let kc = hertz::kalker_coefficients(aob.clamp(0.1, 10.0), 0.3).unwrap();
-        let f = t.forces(cr[0], cr[1], cr[2], n, patch.a, patch.b, g, mu, &kc);
+        let f = t.forces(&CreepPatch {
+            creepage: [cr[0], cr[1], cr[2]],
+            normal_load: n,
+            semi_axes: [patch.a, patch.b],
+            shear_modulus: g,
+            kalker: kc,
+            friction: mu,
+        });
         for (k, (u, e)) in [f.fx, f.fy, f.mz].iter().zip(exact).enumerate() {
             let scale = if k == 2 { mu * n * c } else { mu * n };
             let d = (u - e).abs() / scale;
@@ -373,10 +377,37 @@ fn standard_table_small_creepage_is_kalker_linear() {
         let kc = hertz::kalker_coefficients(aob.clamp(0.1, 10.0), 0.3).unwrap();
         let k = t.coefficients(aob);
         let tiny = 1e-9 * 3.0 * mu * n / (g * c * c);
-        let fx = t.forces(tiny / kc[0], 0.0, 0.0, n, a, b, g, mu, &kc).fx;
-        let fy = t.forces(0.0, tiny / kc[1], 0.0, n, a, b, g, mu, &kc).fy;
+        let fx = t
+            .forces(&CreepPatch {
+                creepage: [tiny / kc[0], 0.0, 0.0],
+                normal_load: n,
+                semi_axes: [a, b],
+                shear_modulus: g,
+                kalker: kc,
+                friction: mu,
+            })
+            .fx;
+        let fy = t
+            .forces(&CreepPatch {
+                creepage: [0.0, tiny / kc[1], 0.0],
+                normal_load: n,
+                semi_axes: [a, b],
+                shear_modulus: g,
+                kalker: kc,
+                friction: mu,
+            })
+            .fy;
         let phi = tiny / (c * kc[2]);
-        let fs = t.forces(0.0, 0.0, phi, n, a, b, g, mu, &kc).fy;
+        let fs = t
+            .forces(&CreepPatch {
+                creepage: [0.0, 0.0, phi],
+                normal_load: n,
+                semi_axes: [a, b],
+                shear_modulus: g,
+                kalker: kc,
+                friction: mu,
+            })
+            .fy;
         let table = [
             -fx / (g * a * b * tiny / kc[0]),
             -fy / (g * a * b * tiny / kc[1]),
@@ -444,18 +475,39 @@ fn standard_table_saturates_and_is_odd() {
             [0.3, 0.4, 0.0],
             [3.0, -4.0, 0.0],
         ] {
-            let f = t.forces(cr[0], cr[1], cr[2], n, a, b, g, mu, &kc);
+            let f = t.forces(&CreepPatch {
+                creepage: [cr[0], cr[1], cr[2]],
+                normal_load: n,
+                semi_axes: [a, b],
+                shear_modulus: g,
+                kalker: kc,
+                friction: mu,
+            });
             let u = f.fx.hypot(f.fy) / (mu * n);
             assert!((u - 1.0).abs() < 2e-3, "a/b {aob} {cr:?}: |F|/mu N = {u}");
             assert!(f.fx * cr[0] + f.fy * cr[1] < 0.0);
         }
         for cr in [[0.5, 0.0, 20.0], [2e-3, 5e-3, 1.0], [0.0, 0.0, 100.0]] {
-            let f = t.forces(cr[0], cr[1], cr[2], n, a, b, g, mu, &kc);
+            let f = t.forces(&CreepPatch {
+                creepage: [cr[0], cr[1], cr[2]],
+                normal_load: n,
+                semi_axes: [a, b],
+                shear_modulus: g,
+                kalker: kc,
+                friction: mu,
+            });
             assert!(
                 f.fx.hypot(f.fy) <= mu * n * (1.0 + 2e-3),
                 "a/b {aob} {cr:?}: {f:?}"
             );
-            let m = t.forces(-cr[0], -cr[1], -cr[2], n, a, b, g, mu, &kc);
+            let m = t.forces(&CreepPatch {
+                creepage: [-cr[0], -cr[1], -cr[2]],
+                normal_load: n,
+                semi_axes: [a, b],
+                shear_modulus: g,
+                kalker: kc,
+                friction: mu,
+            });
             assert_eq!((m.fx, m.fy, m.mz), (-f.fx, -f.fy, -f.mz));
         }
     }

@@ -1,7 +1,7 @@
 //! The evolution of the rail surface over passages (paper Fig. 9, Section 3.2): each passage is
-//! the coupled dynamics with the wear loop (`crate::wear_zone`) in the wear zone; its wear is
+//! the coupled dynamics with the wear loop (`crate::wear::zone`) in the wear zone; its wear is
 //! added to the rail surface, which the next passage reads in the normal load (Eq. 19, through
-//! `Excitation::at`) and in the non-Hertzian gap (Eq. 22, `crate::patch_gap`).
+//! `Excitation::at`) and in the non-Hertzian gap (Eq. 22, `crate::wear::patch_gap`).
 //!
 //! No repeated work: the wear lies in the zone only, so the dynamics before it do not change
 //! between passages. The first passage saves its run (`RunState`, a clone continues bitwise) at
@@ -18,18 +18,19 @@
 //! version, a fingerprint of the scenario and options, the count, the grid and the depths, and a
 //! checksum; a state of another scenario, program version or a damaged one is refused.
 
-use crate::contact_geometry::WheelsetGeometry;
-use crate::excitation::Excitation;
-use crate::passage::{Passage, PassageError, PassageOptions, PassageRecord, RunState};
-use crate::rail_surface::RailSurface;
-use crate::wear_zone::{
+use crate::dynamics::passage::{Passage, PassageOptions, PassageRecord, RunState};
+use crate::dynamics::PassageError;
+use crate::geometry::contact_geometry::WheelsetGeometry;
+use crate::surface::excitation::Excitation;
+use crate::surface::rail_surface::RailSurface;
+use crate::wear::zone::{
     patch_queues, patch_tracks, PatchQueue, PatchTrack, WearLoop, WearParams, WearShared,
     ZoneQueue, ZoneRecord, PATCHES,
 };
 use crate::Scenario;
 use std::sync::Arc;
 
-pub use crate::wear_zone::WearError;
+pub use crate::wear::zone::WearError;
 
 impl From<WearError> for PassageError {
     fn from(e: WearError) -> Self {
@@ -46,8 +47,8 @@ pub struct EvolutionOptions {
     pub after_zone: f64,
     /// Integration steps per stretch of the dynamics between two hand-overs of the queued
     /// crossings to the solving tasks (None: those of `BATCH_ELEMENTS` rolling steps;
-    /// `crate::wear_zone::WearLoop`). Numerics only: the results are bitwise the same for any
-    /// stretch (`crate::wear_zone`); at most a quarter of the wheelbase of travel.
+    /// `crate::wear::zone::WearLoop`). Numerics only: the results are bitwise the same for any
+    /// stretch (`crate::wear::zone`); at most a quarter of the wheelbase of travel.
     pub batch_steps: Option<usize>,
 }
 
@@ -259,7 +260,7 @@ impl Evolution {
                         &mut rs,
                         k,
                         progress,
-                        &mut crate::passage::NoObserver,
+                        &mut crate::dynamics::passage::NoObserver,
                     )?;
                     if !stopped {
                         self.saved = Some(rs.clone());
@@ -482,7 +483,7 @@ impl Evolution {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::contact_geometry::TableOptions;
+    use crate::geometry::contact_geometry::TableOptions;
 
     /// A small study: 20 modes per direction, a 4 cm wear zone in the transition, the run from
     /// 0.3 m before it to 0.2 m after it.
@@ -578,7 +579,7 @@ mod tests {
     fn the_wear_is_bitwise_the_same_on_one_and_two_threads_and_any_batch() {
         // The patches are solved by tasks as the dynamics queue their crossings, each patch's
         // wear deposited in the order of its steps, and nothing a patch or the dynamics read
-        // depends on when a task runs (module doc of `crate::wear_zone`): one thread with the
+        // depends on when a task runs (module doc of `crate::wear::zone`): one thread with the
         // default stretch (144 steps), two threads with it, and two threads handing over after
         // every integration step give the same bits.
         let (sc, opts) = small("");

@@ -513,7 +513,7 @@ pub fn pinned_pinned_frequency(bending_stiffness: f64, mass_per_length: f64, spa
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::integrator::Zhai;
+    use crate::dynamics::integrator::Zhai;
 
     #[test]
     fn static_tail_vanishes_as_modes_grow_and_green_matches_the_series() {

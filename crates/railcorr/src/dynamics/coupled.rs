@@ -6,7 +6,7 @@
 //! decomposition, and the same forces, reversed, applied to the rails as moving loads.
 //!
 //! **Patches.** Each wheel has two candidate contact points, the gap minima over the tread and
-//! over the flange zone of its profile (`crate::contact_geometry`): two patches, each loaded by
+//! over the flange zone of its profile (`crate::geometry::contact_geometry`): two patches, each loaded by
 //! its own Hertz spring (Eq. 19), each a contact of its own at its own position — its lead
 //! ahead of the wheelset centre (`ContactPoint::x`, millimetres for a yawed wheelset, most at a
 //! flange), its place across the rail head — against its own rail's motion.
@@ -50,10 +50,12 @@
 //! The two patches of a wheel act on the vehicle as one force with the moment of the second
 //! about the first (`WheelForce::combined`).
 
-use crate::alignment::{Alignment, BodyAlignment};
-use crate::contact_geometry::{ContactTable, TablePoint, WheelsetContact, WheelsetGeometry};
-use crate::creep_forces::{CreepForceError, CreepModel};
-use crate::excitation::Excitation;
+use crate::creep::{CreepForceError, CreepForceLaw, CreepModel, CreepPatch};
+use crate::geometry::contact_geometry::{
+    ContactTable, TablePoint, WheelsetContact, WheelsetGeometry,
+};
+use crate::surface::excitation::Excitation;
+use crate::track::alignment::{Alignment, BodyAlignment};
 use crate::track::{RailLoad, Track, TrackWork, LATERAL, TORSION, VERTICAL};
 use crate::vehicle::{Vehicle, WheelForce, WheelsetKinematics};
 use crate::Scenario;
@@ -313,7 +315,7 @@ pub struct ContactParams {
 
 impl ContactParams {
     /// From the scenario; building the "kalker-table" model may take minutes the first time
-    /// (it is cached on disk, `crate::creep_table`).
+    /// (it is cached on disk, `crate::creep::table`).
     pub fn from_scenario(sc: &Scenario) -> Result<Self, CreepForceError> {
         Ok(ContactParams {
             hertz_constant: sc.contact.hertz_constant,
@@ -344,8 +346,8 @@ impl CoupledParts {
     /// +-`yaw_max` (rad, `npsi` points).
     pub fn from_scenario(
         sc: &Scenario,
-        table: &crate::contact_geometry::TableOptions,
-    ) -> Result<Self, crate::passage::PassageError> {
+        table: &crate::geometry::contact_geometry::TableOptions,
+    ) -> Result<Self, crate::dynamics::PassageError> {
         let vehicle = Vehicle::new(sc)?;
         let track = Track::from_scenario(sc);
         let alignment = Alignment::from_scenario(sc)?;
@@ -584,17 +586,14 @@ impl CoupledSystem {
         let n = self.contact.hertz_constant * approach * approach.sqrt();
         let (a, bb) = cp.semi_axes(n);
         let [xi, eta, phi] = report.creepage;
-        let cf = self.contact.creep.forces(
-            xi,
-            eta,
-            phi,
-            n,
-            a,
-            bb,
-            self.contact.shear_modulus,
-            self.contact.friction,
-            &cp.kalker,
-        );
+        let cf = self.contact.creep.forces(&CreepPatch {
+            creepage: [xi, eta, phi],
+            normal_load: n,
+            semi_axes: [a, bb],
+            shear_modulus: self.contact.shear_modulus,
+            kalker: cp.kalker,
+            friction: self.contact.friction,
+        });
         // Eq. 20, both sides.
         wf.longitudinal = cf.fx;
         wf.lateral = cf.fy * cd - s * n * sd;
@@ -770,7 +769,7 @@ impl CoupledSystem {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::contact_geometry::TableOptions;
+    use crate::geometry::contact_geometry::TableOptions;
 
     fn system(sc: &Scenario, table: TableOptions) -> CoupledSystem {
         let parts = CoupledParts::from_scenario(sc, &table).unwrap();
@@ -906,7 +905,7 @@ mod tests {
         // where `s rail_y` gave the opposite sign.
         let h = 0.09453;
         let th = 0.025f64.atan();
-        let up = crate::profiles::Profile::builtin("CHN60").unwrap();
+        let up = crate::geometry::profiles::Profile::builtin("CHN60").unwrap();
         assert!(up.built_in_inclination.abs() < 1e-15);
         let (c, s) = (th.cos(), th.sin());
         let (ys, zs) = up.points();

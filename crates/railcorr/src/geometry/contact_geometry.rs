@@ -23,8 +23,8 @@
 //! each by its own Hertz spring (Eq. 19) and a two-point (tread + flange) contact is carried as
 //! two contacts.
 
-use crate::hertz;
-use crate::profiles::{Profile, ProfileError, ProfileKind};
+use crate::geometry::profiles::{Profile, ProfileError, ProfileKind};
+use crate::rolling_contact::hertz;
 use crate::Scenario;
 use rayon::prelude::*;
 use std::sync::Mutex;
@@ -87,7 +87,7 @@ pub struct ContactPoint {
     pub a_unit: f64,
     /// Hertz semi-axis across at 1 N, m N^(-1/3).
     pub b_unit: f64,
-    /// Hertz constant `C_H` with `N = C_H delta^1.5`, N/m^1.5 (from the curvatures, `crate::hertz`).
+    /// Hertz constant `C_H` with `N = C_H delta^1.5`, N/m^1.5 (from the curvatures, `crate::rolling_contact::hertz`).
     pub hertz_constant: f64,
     /// Kalker's coefficients C11, C22, C23, C33 at this point's a/b (clamped to [0.1, 10]).
     pub kalker: [f64; 4],
@@ -643,12 +643,15 @@ impl WheelsetGeometry {
         let (y, z, x, r) = self.silhouette(sd, wp.y, wp.z, wp.slope, pose);
         let (lo, hi) = self.rail.y_range();
         let yr = (sd * y - self.rail_origin_y).clamp(lo, hi);
-        let rp = self.rail.at_y(yr).unwrap_or(crate::profiles::ProfilePoint {
-            y: yr,
-            z: 0.0,
-            slope: 0.0,
-            curvature: 0.0,
-        });
+        let rp = self
+            .rail
+            .at_y(yr)
+            .unwrap_or(crate::geometry::profiles::ProfilePoint {
+                y: yr,
+                z: 0.0,
+                slope: 0.0,
+                curvature: 0.0,
+            });
         // Contact angle from the rail slope in its own frame: gauge side (negative yr) descends.
         let delta = (-rp.slope).atan();
         let curv_wheel_x = 1.0 / (r * (1.0 + wp.slope * wp.slope).sqrt());

@@ -17,7 +17,7 @@
 //!
 //! No allocation after construction.
 
-use crate::profiles::Profile;
+use crate::geometry::profiles::Profile;
 
 /// The wear-depth grid of one quantity on both rails (or one rail, by index).
 #[derive(Clone, Debug, PartialEq)]
@@ -182,7 +182,7 @@ impl SurfaceGrid {
 }
 
 /// The accumulated surface change of both rails, as the dynamics read it (shared by the
-/// excitation of the coupled system: `crate::excitation::Excitation::with_wear`).
+/// excitation of the coupled system: `crate::surface::excitation::Excitation::with_wear`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct RailSurface {
     pub grid: SurfaceGrid,

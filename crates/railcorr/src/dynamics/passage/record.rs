@@ -3,9 +3,9 @@
 //! arrays, the Python front end builds the Dataset and the user guide lists the variables.
 //!
 //! Every history is evaluated at every integration step and low-pass filtered before it is
-//! decimated (`crate::antialias`): the samples hold no aliased content.
+//! decimated (`crate::dynamics::antialias`): the samples hold no aliased content.
 
-use crate::coupled::{CoupledState, CoupledSystem, CoupledWork, WheelReport};
+use crate::dynamics::coupled::{CoupledState, CoupledSystem, CoupledWork, WheelReport};
 use crate::vehicle::Vehicle;
 
 /// Dimensions of a recorded history (all over `time`).
@@ -311,16 +311,16 @@ mod tests {
         sc.track_model.modes_vertical = 8;
         sc.track_model.modes_lateral = 8;
         sc.track_model.modes_torsion = 8;
-        let table = crate::contact_geometry::TableOptions {
+        let table = crate::geometry::contact_geometry::TableOptions {
             y_max: 4e-3,
             ny: 5,
             yaw_max: 0.0,
             npsi: 1,
         };
-        let parts = crate::coupled::CoupledParts::from_scenario(&sc, &table).unwrap();
+        let parts = crate::dynamics::coupled::CoupledParts::from_scenario(&sc, &table).unwrap();
         let sys = CoupledSystem::new(
             parts,
-            crate::coupled::ContactParams::from_scenario(&sc).unwrap(),
+            crate::dynamics::coupled::ContactParams::from_scenario(&sc).unwrap(),
         );
         let n = sys.track.n_state();
         let (xv, _) = sys.vehicle.static_state();

@@ -10,8 +10,8 @@
 //! zero in the bodies' track frames except the wheelsets' spin perturbation rates, which are
 //! unknowns (their equation, Eq. 13, sets the longitudinal creep balance).
 
-use crate::coupled::{CoupledState, CoupledSystem, WheelReport};
-use crate::excitation::Excitation;
+use crate::dynamics::coupled::{CoupledState, CoupledSystem, WheelReport};
+use crate::surface::excitation::Excitation;
 use crate::vehicle::Vehicle;
 
 /// The equilibrium found.
@@ -75,7 +75,7 @@ pub fn quasi_static_curving(
 /// `tolerance` (m/s^2, rad/s^2). On smooth rails: the irregularities (corrugation, dent,
 /// roughness) are dynamic excitations, and a "static" state at one point of a corrugation, with
 /// its slope's creepage and no response, is not a state the vehicle is ever in (the Newton
-/// iteration does not settle on one). `crate::passage` alternates it with the track's static
+/// iteration does not settle on one). `crate::dynamics::passage` alternates it with the track's static
 /// equilibrium under the contact forces to start a run from a steady state.
 pub fn equilibrium_on_track(
     sys: &CoupledSystem,
@@ -248,7 +248,7 @@ pub fn equilibrium_from(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::passage::{Passage, PassageOptions};
+    use crate::dynamics::passage::{Passage, PassageOptions};
     use crate::Scenario;
 
     #[test]

@@ -75,9 +75,9 @@ pub struct Excitation {
     dent: Option<Dent>,
     /// Random roughness of each rail (0 left, 1 right).
     roughness: [Roughness; 2],
-    /// The accumulated wear of the rail surface (`crate::rail_surface`), if any: a vertical
+    /// The accumulated wear of the rail surface (`crate::surface::rail_surface`), if any: a vertical
     /// depth (U_w of Eq. 19) added to the irregularity at every point of the wear grid.
-    wear: Option<std::sync::Arc<crate::rail_surface::RailSurface>>,
+    wear: Option<std::sync::Arc<crate::surface::rail_surface::RailSurface>>,
 }
 
 /// Random roughness of one rail, built once.
@@ -283,12 +283,15 @@ impl Excitation {
     }
 
     /// The same irregularities with the rail surface worn by `wear` (None: unworn).
-    pub fn set_wear(&mut self, wear: Option<std::sync::Arc<crate::rail_surface::RailSurface>>) {
+    pub fn set_wear(
+        &mut self,
+        wear: Option<std::sync::Arc<crate::surface::rail_surface::RailSurface>>,
+    ) {
         self.wear = wear;
     }
 
     /// The accumulated wear this excitation carries.
-    pub fn wear(&self) -> Option<&crate::rail_surface::RailSurface> {
+    pub fn wear(&self) -> Option<&crate::surface::rail_surface::RailSurface> {
         self.wear.as_deref()
     }
 

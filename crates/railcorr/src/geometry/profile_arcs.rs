@@ -18,7 +18,7 @@
 //! literature check): [`chn60`], the Chinese 60 kg/m rail head (the paper's rail, Section 2.1),
 //! and [`lma`], the Chinese LMA worn-type wheel tread (closest public profile to the paper's LM).
 
-use crate::profiles::{Profile, ProfileError, ProfileKind};
+use crate::geometry::profiles::{Profile, ProfileError, ProfileKind};
 
 /// Largest position mismatch accepted at a junction, m: the arc data of the built-in profiles are
 /// given to 1 µm (three decimals in mm) and their own rounding leaves up to 0.65 µm (CHN60 R80 /

@@ -3,7 +3,7 @@
 //! roll, yaw, spin perturbation), joined by the primary suspension (per axle box) and the
 //! secondary suspension (per side). 18 degrees of freedom.
 //!
-//! Each body moves relative to its own *track frame* (`crate::alignment`): the frame at the body's
+//! Each body moves relative to its own *track frame* (`crate::track::alignment`): the frame at the body's
 //! distance along the track, which moves at the running speed v, yaws with the curve and rolls with
 //! the superelevation. The equations of motion are Newton–Euler in that moving frame: the frame's
 //! acceleration (centripetal v^2/R, the rise of the centre line, the roll acceleration of the cant
@@ -23,7 +23,7 @@
 //! z (yaw). Wheels: 1 = wheelset 1 left, 2 = wheelset 1 right, 3 = wheelset 2 left, 4 = wheelset 2
 //! right; wheelset 1 leads (at +l_t from the bogie centre).
 
-use crate::alignment::{AlignmentPoint, BodyAlignment};
+use crate::track::alignment::{AlignmentPoint, BodyAlignment};
 use crate::{Scenario, ScenarioError};
 
 /// A 3-vector in frame axes (x forward, y right, z down).
@@ -775,7 +775,7 @@ fn solve8(mut a: [[f64; 8]; 8], mut b: [f64; 8]) -> [f64; 8] {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::alignment::Alignment;
+    use crate::track::alignment::Alignment;
 
     fn paper() -> (Scenario, Vehicle) {
         let sc = Scenario::default();

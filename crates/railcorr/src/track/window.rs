@@ -1,4 +1,4 @@
-//! The moving track window (module doc of `crate::passage`): the projection of the modal
+//! The moving track window (module doc of `crate::dynamics::passage`): the projection of the modal
 //! coordinates onto the modes of the window moved one sleeper span forward, with the rear-end
 //! blend and the front-end taper that keep the hinged sine series from ringing.
 

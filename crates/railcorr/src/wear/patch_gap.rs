@@ -3,7 +3,7 @@
 //! curvature"), plus the initial irregularity w_30 and the accumulated wear w_3J^(m).
 //!
 //! The contact grid (Kalker's x along the rolling direction, y along the contact tangent, the
-//! patch's creepage frame of `crate::coupled`) has its origin at the patch's contact point. Across
+//! patch's creepage frame of `crate::dynamics::coupled`) has its origin at the patch's contact point. Across
 //! (y), the rail and the wheel profiles are each written in the frame of their common tangent at
 //! the contact point — the rail at its lateral coordinate `rail_y`, the wheel at `wheel_y`, each
 //! profile in its own frame (both have the flange / gauge side negative and z down, so their
@@ -13,30 +13,30 @@
 //! t = 0 with a common tangent (the wheelset's roll only turns the wheel frame, which the common
 //! tangent absorbs). Along x the rail is prismatic and the wheel a body of revolution: the
 //! wheel's curvature in the rolling direction `cos(delta) / r` gives `x^2 cos(delta) / (2 r)`.
-//! The grid's +y is the track's +y side of the contact tangent (`crate::coupled`, step 5): the
+//! The grid's +y is the track's +y side of the contact tangent (`crate::dynamics::coupled`, step 5): the
 //! profile's increasing y on the right rail, decreasing on the left one.
 //!
 //! Each patch's potential contact area is its own zone of the wheel profile (tread or flange,
-//! split where `crate::contact_geometry` splits them): the elements where the wheel point lies in
+//! split where `crate::geometry::contact_geometry` splits them): the elements where the wheel point lies in
 //! the other zone are outside it (the other patch is solved apart, with its own load of Eq. 19).
 //!
 //! Irregularity and wear: at each element, the initial vertical irregularity W at the element's
 //! own point of the rail (s + x, y_rail(t)) is a vertical drop of the surface, seen along the
 //! contact normal as `W cos(theta) / cos(theta - theta_c)` (theta the rail's local slope angle,
 //! theta_c the contact tangent's); the accumulated wear is a depth d normal to the surface
-//! (`crate::rail_surface`), seen as `d / cos(theta - theta_c)`. Both increase h.
+//! (`crate::surface::rail_surface`), seen as `d / cos(theta - theta_c)`. Both increase h.
 //!
 //! No allocation after construction.
 
-use crate::excitation::Excitation;
-use crate::profiles::Profile;
-use crate::rail_surface::SurfaceGrid;
+use crate::geometry::profiles::Profile;
 use crate::rolling_contact::Grid;
+use crate::surface::excitation::Excitation;
+use crate::surface::rail_surface::SurfaceGrid;
 
 /// Gap of a column that lies outside either profile (no contact possible there), m.
 pub const OUTSIDE_GAP: f64 = 1e-2;
 
-/// Where one patch is, as the dynamics give it (`crate::coupled::PatchReport`).
+/// Where one patch is, as the dynamics give it (`crate::dynamics::coupled::PatchReport`).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct PatchPlace {
     /// Rail side (0 left, 1 right).
@@ -49,7 +49,7 @@ pub struct PatchPlace {
     /// Contact angle (rad) and rolling radius (m).
     pub contact_angle: f64,
     pub rolling_radius: f64,
-    /// The patch: 0 tread, 1 flange (`crate::coupled::PATCH_NAMES`).
+    /// The patch: 0 tread, 1 flange (`crate::dynamics::coupled::PATCH_NAMES`).
     pub zone: usize,
 }
 
@@ -165,7 +165,7 @@ impl PatchGap {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::contact_geometry::WheelsetGeometry;
+    use crate::geometry::contact_geometry::WheelsetGeometry;
     use crate::Scenario;
 
     #[test]

@@ -1,5 +1,5 @@
 //! One passage of the half car over the curve (paper Sections 2.1.4 and 3.1): the coupled
-//! system (`crate::coupled`) integrated by Zhai's explicit method (`crate::integrator`) while the
+//! system (`crate::dynamics::coupled`) integrated by Zhai's explicit method (`crate::dynamics::integrator`) while the
 //! track window follows the vehicle, with a recorder of the time histories.
 //!
 //! Moving window. The track model is a window of N sleeper spans with hinged rail ends
@@ -23,7 +23,7 @@
 //!
 //! Start. The run starts from the quasi-static equilibrium of the same model at its first
 //! position (`initial_state`): the vehicle in the state where all its accelerations vanish
-//! (`crate::curving`, Newton on the 18 vehicle equations with the rails held), alternated with
+//! (`crate::dynamics::curving`, Newton on the 18 vehicle equations with the rails held), alternated with
 //! the track in static equilibrium under the contact forces of that state, until both agree;
 //! the track then moves with the loads (velocities `-v dw/dx`, from a second static solution
 //! with the loads moved ahead). On the tangent this is the static state on the deflected track;
@@ -31,7 +31,7 @@
 //! of the curving (only the small dynamic part of the moving loads' response).
 //!
 //! Results. Every output of [`record::OUTPUTS`] is evaluated at every step and low-pass
-//! filtered (`crate::antialias`, bandwidth `numerics.output_bandwidth`) before it is sampled
+//! filtered (`crate::dynamics::antialias`, bandwidth `numerics.output_bandwidth`) before it is sampled
 //! every `numerics.output_interval` (`output_interval_wear_zone` while a wheelset is in the wear
 //! zone); the filter delays by D steps, so the dynamics run D steps past the end to deliver the
 //! last samples, each labelled with the time it belongs to.
@@ -42,44 +42,23 @@
 //! phi)`; a step too large is refused with an error naming `numerics.time_step`.
 
 pub mod record;
-pub mod window;
 
+use crate::track::window::Window;
 pub use record::{row_width, Dims, Output, PassageRecord, OUTPUTS};
-pub use window::{shift_matrix, shift_matrix_blended, Window, REAR_BLEND_SPANS};
 
-use crate::antialias::AntiAlias;
-use crate::contact_geometry::{GeometryError, TableOptions};
-use crate::coupled::{ContactParams, CoupledParts, CoupledState, CoupledSystem, CoupledWork};
-use crate::curving::{equilibrium_from, equilibrium_on_track};
-use crate::integrator::Zhai;
+use crate::dynamics::antialias::AntiAlias;
+use crate::dynamics::coupled::{
+    ContactParams, CoupledParts, CoupledState, CoupledSystem, CoupledWork,
+};
+use crate::dynamics::curving::{equilibrium_from, equilibrium_on_track};
+use crate::dynamics::integrator::Zhai;
+use crate::dynamics::PassageError;
+use crate::geometry::contact_geometry::TableOptions;
 use crate::track::RailLoad;
 use crate::vehicle::Vehicle;
-use crate::{Scenario, ScenarioError};
+use crate::Scenario;
 use faer::linalg::solvers::Solve;
 use std::f64::consts::PI;
-
-crate::error::input_error!(
-    /// A passage that cannot be set up or that failed on the way.
-    PassageError
-);
-
-impl From<ScenarioError> for PassageError {
-    fn from(e: ScenarioError) -> Self {
-        PassageError { message: e.message }
-    }
-}
-
-impl From<crate::creep_forces::CreepForceError> for PassageError {
-    fn from(e: crate::creep_forces::CreepForceError) -> Self {
-        PassageError { message: e.message }
-    }
-}
-
-impl From<GeometryError> for PassageError {
-    fn from(e: GeometryError) -> Self {
-        PassageError { message: e.message }
-    }
-}
 
 /// Options of a passage that are not physics (the physics is all in the scenario). Their
 /// defaults are here and only here; the binding and the Python front end pass `None` for "the
@@ -293,8 +272,8 @@ impl Passage {
             (0..n).map(|r| rhs[(r, 0)]).collect()
         };
         // Irregularities are dynamic excitations: the equilibrium is that of smooth rails
-        // (`crate::curving::equilibrium_on_track`).
-        let smooth = crate::excitation::Excitation::smooth();
+        // (`crate::dynamics::curving::equilibrium_on_track`).
+        let smooth = crate::surface::excitation::Excitation::smooth();
         let mut outer = 0;
         let mut change = f64::INFINITY;
         let mut newton = (0, 0.0);

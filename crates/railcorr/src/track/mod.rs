@@ -18,6 +18,10 @@
 //!    displacements and the support states — linear in its inputs;
 //! 3. modal forces by projection onto the mode shapes (right-hand sides of Eqs. 14–16).
 
+pub mod alignment;
+pub mod receptance;
+pub mod window;
+
 use crate::scenario::Scenario;
 use std::f64::consts::PI;
 

@@ -54,8 +54,10 @@
 //! Written to a temporary file and renamed (atomic); a file whose header differs from the one
 //! expected, whose length is wrong or whose checksum fails is rebuilt, never trusted.
 
-use crate::creep_forces::{kalker_linear, saturation_ratio, CreepForceError, CreepForces};
-use crate::hertz;
+use crate::creep::patch::{
+    kalker_linear, saturation_ratio, CreepForceError, CreepForceLaw, CreepForces, CreepPatch,
+};
+use crate::rolling_contact::hertz;
 use crate::rolling_contact::{
     ContactProblem, ContactSolution, ContactSolver, Friction, Grid, Material, Method, Motion,
     NormalCondition, Settings,
@@ -945,31 +947,21 @@ impl CreepTable {
         let cap = fx.hypot(fy).max(1.0);
         [sign_x * fx / cap, sign_y * fy / cap, sign_y * mz / cap]
     }
+}
 
-    /// Tangential forces on the wheel, same arguments and conventions as
-    /// `creep_forces::shen_hedrick_elkins_with`. The table normalises with its own
-    /// coefficients; `c` (Kalker's at a/b) only gives the linear forces of `saturation` =
+impl CreepForceLaw for CreepTable {
+    /// Tangential forces on the wheel. The table normalises with its own coefficients; the
+    /// patch's Kalker coefficients only give the linear forces of `saturation` =
     /// |(fx, fy)| / |(Fx', Fy')|. No allocation.
     #[inline]
-    #[allow(clippy::too_many_arguments)]
-    pub fn forces(
-        &self,
-        xi: f64,
-        eta: f64,
-        phi: f64,
-        normal_load: f64,
-        a: f64,
-        b: f64,
-        shear_modulus: f64,
-        friction: f64,
-        c: &[f64; 4],
-    ) -> CreepForces {
+    fn forces(&self, p: &CreepPatch) -> CreepForces {
+        let normal_load = p.normal_load;
         if normal_load <= 0.0 {
-            return CreepForces {
-                saturation: 1.0,
-                ..Default::default()
-            };
+            return CreepForces::UNLOADED;
         }
+        let [xi, eta, phi] = p.creepage;
+        let [a, b] = p.semi_axes;
+        let (shear_modulus, friction) = (p.shear_modulus, p.friction);
         let (ia, wa) = self.aspect_weights(a / b);
         let k = self.coefficients_at(ia, &wa);
         let patch = Patch {
@@ -983,7 +975,7 @@ impl CreepTable {
         let f = self.lookup(ia, &wa, v);
         let mun = friction * normal_load;
         let (fx, fy) = (mun * f[0], mun * f[1]);
-        let lin = kalker_linear(xi, eta, phi, a, b, shear_modulus, c);
+        let lin = kalker_linear(p);
         CreepForces {
             fx,
             fy,

@@ -3,14 +3,14 @@
 //! non-Hertzian rolling contact (`crate::rolling_contact`, `Motion::Transient`) at every rolling
 //! step of one element length, at the exact positions x_k = zone start + k dx along the rail,
 //! the tractions of the previous step carried per patch; the frictional work of each element
-//! gives the wear (Eqs. 25–28), deposited on the rail surface (`crate::rail_surface`) at the
+//! gives the wear (Eqs. 25–28), deposited on the rail surface (`crate::surface::rail_surface`) at the
 //! element's own point.
 //!
-//! Inputs per solve, from the dynamics (`crate::coupled::PatchReport`) interpolated linearly
+//! Inputs per solve, from the dynamics (`crate::dynamics::coupled::PatchReport`) interpolated linearly
 //! to the exact time within the integration step at which the patch's contact point crosses x_k:
 //! the normal load (Eq. 22's P_wrnk), the creepages (at the contact point = the grid's origin:
 //! no moving needed), the patch's place (rail and wheel profile coordinates, contact angle,
-//! rolling radius), from which `crate::patch_gap` builds the gap from the profiles, the initial
+//! rolling radius), from which `crate::wear::patch_gap` builds the gap from the profiles, the initial
 //! irregularity and the accumulated wear.
 //!
 //! Surface read by each wheel (docs/model.md, "Wear"): the rail surface at the start of the
@@ -33,16 +33,16 @@
 //! only once every leading step within reach of it is deposited; so the results are bitwise
 //! the same on any thread count and any stretch length (a test checks both).
 
-use crate::coupled::{CoupledState, CoupledWork, PatchReport};
-use crate::excitation::Excitation;
-use crate::passage::PassageObserver;
-use crate::patch_gap::{PatchGap, PatchPlace};
-use crate::profiles::Profile;
-use crate::rail_surface::{RailSurface, SurfaceGrid};
+use crate::dynamics::coupled::{CoupledState, CoupledWork, PatchReport};
+use crate::dynamics::passage::PassageObserver;
+use crate::geometry::profiles::Profile;
 use crate::rolling_contact::{
     ContactProblem, ContactSolution, ContactSolver, Friction, Grid, Material, Method, Motion,
     NormalCondition, Settings,
 };
+use crate::surface::excitation::Excitation;
+use crate::surface::rail_surface::{RailSurface, SurfaceGrid};
+use crate::wear::patch_gap::{PatchGap, PatchPlace};
 use crate::Scenario;
 use std::sync::RwLock;
 
@@ -431,7 +431,7 @@ impl PatchTrack {
 /// The dynamics' side of the wear loop of one passage: a [`PassageObserver`] that queues the
 /// crossings x_k of every patch with its inputs interpolated to the crossing; nothing is solved
 /// here (the batches are solved by [`WearLoop`], concurrently with the next stretch of the
-/// dynamics: `crate::evolution`).
+/// dynamics: `crate::wear::evolution`).
 pub struct ZoneQueue<'a> {
     params: &'a WearParams,
     queues: &'a mut [PatchQueue],
@@ -516,7 +516,7 @@ impl PassageObserver for ZoneQueue<'_> {
     }
 }
 
-/// The rail surface a wheel's gap reads (`crate::patch_gap`, the wear fields summed in the
+/// The rail surface a wheel's gap reads (`crate::wear::patch_gap`, the wear fields summed in the
 /// order given): lent per solve, so that a field another thread deposits into is locked only
 /// while a gap is built.
 pub trait WearSource {
@@ -619,7 +619,7 @@ pub struct WearLoop<'a> {
     /// Volume that fell outside the surface grid per patch, m^3 (0 unless the patch left the
     /// head).
     dropped: [f64; PATCHES],
-    /// Set when a patch failed: the passage can stop (`crate::evolution` checks it).
+    /// Set when a patch failed: the passage can stop (`crate::wear::evolution` checks it).
     pub failed: std::sync::Arc<std::sync::atomic::AtomicBool>,
 }
 
@@ -853,7 +853,7 @@ pub fn patch_tracks(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::contact_geometry::WheelsetGeometry;
+    use crate::geometry::contact_geometry::WheelsetGeometry;
 
     /// The tread patch of the right wheel of the centred wheelset, on a short zone.
     fn setup(sc: &Scenario) -> (WearParams, PatchTrack, RailSurface, PatchPlace, f64) {
