@@ -5,9 +5,10 @@ and the dent responses, the wavelengths 30 / 80 / 200 mm. Runs in sequence; prin
 
     python studies/passage_validation.py [full|depths|dent|wavelengths|all]
 
-A run started in the circle (`start=96`) begins in steady curving (issue 7), so the wear-zone
+A run started in the circle (`start=96`) begins in steady curving, so the wear-zone
 figures of the other depths come from the stretch 96-104.4 m (bogie 4 m before the wear zone
-until the trailing wheelset has left it); `full` runs the whole default passage.
+until the trailing wheelset has left it); `full` runs the whole default passage and writes it to
+`passage_full.nc` in the current directory.
 """
 
 from __future__ import annotations
@@ -67,7 +68,7 @@ def full():
         peaks=P.spectrum_peaks(f, a),
         **curving(ds),
     )
-    ds.to_netcdf("/tmp/passage_full.nc", engine="h5netcdf")
+    ds.to_netcdf("passage_full.nc", engine="h5netcdf")  # the full passage, for plots
 
 
 def depths():

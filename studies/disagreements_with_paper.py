@@ -1,9 +1,9 @@
-"""The experiments of docs/validation.md "The disagreements with the paper, by experiment"
-(issue 8): each run with both profile pairs (S1002 on UIC60, preset ``jin2006``; LMA on CHN60,
+"""The experiments of docs/validation.md "The disagreements with the paper, by experiment":
+each run with both profile pairs (S1002 on UIC60, preset ``jin2006``; LMA on CHN60,
 preset ``jin2006-chn``), the pad-stiffness readings, and dents of three lengths on tangent track
 and in the curve. Runs in sequence; prints JSON lines.
 
-    python studies/issue8_experiments.py [pairs|pads|dents|all]
+    python studies/disagreements_with_paper.py [pairs|pads|dents|all]
 
 pairs  steady curving, creep saturation and stick area per wheel and patch, Table 3 and the
        normal-load fluctuation, both pairs (stretch 96-104.4 m, which starts in steady curving).

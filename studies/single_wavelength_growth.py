@@ -1,8 +1,8 @@
-"""Issue 11: the growth-rate spectrum's single-wavelength check on the default curve, with the
+"""The growth-rate spectrum's single-wavelength check on the default curve, with the
 wheelbase term (docs/model.md "Single wavelength and the wheelbase"; docs/validation.md
 "Growth-rate spectrum").
 
-    python studies/issue11_single_wavelength.py OUT [--wavelength 0.030] [--centre]
+    python studies/single_wavelength_growth.py OUT [--wavelength 0.030] [--centre]
         [--spectrum GROWTH_NC] [--scenario jin2006-growth]
 
 Runs ``railcorr.growth`` (antisymmetric: +R and -R, one passage each) on the scenario with a 1-D

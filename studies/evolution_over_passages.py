@@ -1,7 +1,7 @@
-"""Issue 10: the jin2006-evolution study (paper Section 3.2, Figs. 18-23) read off one or more
+"""The jin2006-evolution study (paper Section 3.2, Figs. 18-23) read off one or more
 runs of ``railcorr run jin2006-evolution`` side by side with the paper.
 
-    python studies/issue10_evolution.py DIR [DIR ...]
+    python studies/evolution_over_passages.py DIR [DIR ...]
 
 DIR is a run directory (its ``results.nc``, or, while the run is still going, the passages
 written so far in ``DIR/passages/passage-NNNN.nc``). For each run it prints:
