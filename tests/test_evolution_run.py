@@ -40,7 +40,7 @@ def start(*args):
 
 @pytest.fixture(scope="module")
 def scen(tmp_path_factory):
-    # The engine's own small study (crates/railcorr/src/evolution.rs tests): 20 modes per
+    # The engine's own small study (crates/railcorr/src/wear/evolution.rs tests): 20 modes per
     # direction, a 60 mm wear zone 0.5 m into the transition, 41 contact elements across
     # (S1002 on UIC60 is near-conformal), the paper's Eq. 30 initial corrugation.
     sc = railcorr.load_scenario("jin2006").replace(

@@ -1,4 +1,4 @@
-"""Alignment and vehicle statics through the Python API (engine: alignment.rs, vehicle.rs)."""
+"""Alignment and vehicle statics through the Python API (engine: track/alignment.rs, vehicle/mod.rs)."""
 
 import math
 

@@ -1,7 +1,7 @@
 """Track alignment: tangent, transition curve and circular curve (paper Section 2.1).
 
 Curvature, superelevation (cant) and their rates along the track, computed by the engine
-(``crates/railcorr/src/alignment.rs``; equations in docs/model.md, "Alignment").
+(``crates/railcorr/src/track/alignment.rs``; equations in docs/model.md, "Alignment").
 """
 
 from __future__ import annotations

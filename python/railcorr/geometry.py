@@ -1,7 +1,7 @@
 """Wheel and rail profiles, wheelset-track contact geometry and Shen-Hedrick-Elkins creep forces.
 
-The physics is in the engine (``crates/railcorr/src/profiles.rs``, ``contact_geometry.rs``,
-``creep_forces.rs``); this module converts to numpy / xarray. SI units; track frame x forward,
+The physics is in the engine (``crates/railcorr/src/geometry/profiles.rs``, ``geometry/contact_geometry.rs``,
+``creep/``); this module converts to numpy / xarray. SI units; track frame x forward,
 y to the right, z down; wheels ``left`` (y < 0) and ``right``; two candidate contact points per
 wheel, ``tread`` and ``flange`` (the minimum gap over each zone of the wheel profile).
 """

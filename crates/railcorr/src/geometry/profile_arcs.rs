@@ -1,13 +1,13 @@
 //! Profiles from arc-and-line definitions: a wheel or rail profile drawn as its design drawing
 //! gives it — a chain of circular arcs (radius, centre) and straight pieces (slope), each ending
 //! at a given lateral coordinate or at its tangent point with the next piece — sampled and handed
-//! to the same [`Profile::from_points`] (interpolating spline, `profiles.rs`) that the file
+//! to the same [`Profile::from_points`] (interpolating spline, `geometry/profiles.rs`) that the file
 //! readers use. The construction's tangency is checked: consecutive pieces must meet in the same
 //! point (to [`POSITION_TOLERANCE`]) with the same tangent direction (to [`ANGLE_TOLERANCE`]),
 //! unless the definition declares a corner there; a definition that fails is refused with one
 //! line naming the piece, the mismatch and its unit.
 //!
-//! Coordinates of a definition (SI units, m): `y` lateral as in `profiles.rs` (flange / gauge side
+//! Coordinates of a definition (SI units, m): `y` lateral as in `geometry/profiles.rs` (flange / gauge side
 //! at negative y); `h` the height *out of the material* — for a rail the height above its crown
 //! (profile `z = -h`), for a wheel its radius minus the nominal rolling radius (profile `z = h`,
 //! the SIMPACK radial convention). A *convex* arc has its centre inside the material (below the
@@ -28,7 +28,7 @@ pub const POSITION_TOLERANCE: f64 = 1e-6;
 /// largest the built-in data leave by rounding (0.15 mrad, LMA flank / R14), and small against the
 /// contact angles the geometry resolves (a kink of 0.5 mrad is a contact-angle jump of 0.5 mrad).
 pub const ANGLE_TOLERANCE: f64 = 5e-4;
-/// Sample spacing along each piece, m: the spline through the samples (`profiles.rs`) then
+/// Sample spacing along each piece, m: the spline through the samples (`geometry/profiles.rs`) then
 /// reproduces a 13 mm arc to far below 1 nm between samples (interpolation error ~ h^4 / R^3).
 pub const SAMPLE_STEP: f64 = 0.1e-3;
 
@@ -277,7 +277,7 @@ impl ArcDefinition {
         }
     }
 
-    /// Samples the chain, checks its junctions and builds the profile (spline of `profiles.rs`).
+    /// Samples the chain, checks its junctions and builds the profile (spline of `geometry/profiles.rs`).
     pub fn build(&self) -> Result<Profile, ProfileError> {
         let (pts, _) = self.chain()?;
         let zsign = match self.kind {

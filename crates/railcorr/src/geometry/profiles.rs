@@ -18,7 +18,7 @@
 //! Built-in profiles are embedded in the binary, so the engine needs no files at run time:
 //! `"S1002"` and `"UIC60"` — the Manchester contact benchmark files from the open-source CONTACT
 //! program (E.A.H. Vollebregt, Vtech CMCC; Apache License 2.0; see `data/profiles/README.md`) —
-//! and `"LMA"` (wheel) and `"CHN60"` (rail), generated from their arcs by `profile_arcs.rs`
+//! and `"LMA"` (wheel) and `"CHN60"` (rail), generated from their arcs by `geometry/profile_arcs.rs`
 //! (`builtin.rs`: [`Profile::builtin`], [`Profile::load`]).
 
 crate::error::input_error!(
