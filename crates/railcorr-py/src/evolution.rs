@@ -1,7 +1,7 @@
 //! Binding of the evolution study (`railcorr::wear::evolution`). Conversions only: a passage runs with
 //! the GIL released; the state between passages goes to Python as bytes and comes back through
-//! `Evolution.restore`. The dict keys, shapes and units are listed in
-//! /work/notes/evolution-api.md and in the user guide.
+//! `Evolution.restore`. The dict keys, shapes and units are those the Python side
+//! (`railcorr.evolution`) reads, described in the user guide.
 
 use numpy::{IntoPyArray, PyArrayMethods};
 use pyo3::prelude::*;
@@ -107,7 +107,7 @@ impl Evolution {
         PyBytes::new(py, &self.engine.checkpoint())
     }
 
-    /// Runs the next passage; returns the dict of /work/notes/evolution-api.md.
+    /// Runs the next passage; returns its dict (histories, zone quantities, wear).
     /// `progress(fraction, s_bogie) -> bool|None` as `run_passage`.
     #[pyo3(signature = (progress=None))]
     fn run_passage<'py>(

@@ -1,4 +1,4 @@
-//! The wear loop's contact cost (issue 9): a transient sequence over a corrugated gap whose
+//! The wear loop's contact cost: a transient sequence over a corrugated gap whose
 //! phase moves with every step, as the wear loop solves it (each step warm-started from the
 //! previous one, the gap changing every step, spin, partial slip).
 //!
@@ -257,7 +257,7 @@ fn main() {
             newest.push((n, tol, best[default].ms_per_step));
         }
     }
-    // growth of the default path's step with the grid (issue 9: 81 x 81 <= 30 x 21 x 21)
+    // growth of the default path's step with the grid (aim: 81 x 81 <= 30 x 21 x 21)
     for &(n, tol, ms) in &newest {
         if let Some(&(n0, _, ms0)) = newest.iter().find(|(m, t, _)| *m == grids[0] && *t == tol) {
             if n != n0 {

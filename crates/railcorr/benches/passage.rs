@@ -1,4 +1,4 @@
-//! Benchmark of one coupled step of the passage (issue 3): the coupled accelerations (alignment,
+//! Benchmark of one coupled step of the passage: the coupled accelerations (alignment,
 //! rail motion under the wheels, contact table lookups, Eq. 19 normal loads, creepages, SHE,
 //! vehicle, track with the moving loads) plus the two Zhai updates, on the paper's track window
 //! (20 spans, 100 modes per direction and rail) with the vehicle in the circular curve. Breakdown

@@ -1,4 +1,4 @@
-//! The wear loop's contact settings chosen by measurement (issue 10): the same passage (the
+//! The wear loop's contact settings chosen by measurement: the same passage (the
 //! dynamics restarted from the state saved before the zone, so bitwise the same loads and
 //! creepages every time, on an unworn surface) solved with each tolerance of both problems and
 //! with the previous solver path (line Gauss-Seidel, the same-run baseline), against the

@@ -80,7 +80,7 @@ pub const RADIAL_INFINITY: f64 = 1e6;
 
 /// Fraction of the rolling step at which the solves take the spin's rigid slip
 /// (`Settings::spin_offset`, -): the midpoint 1/2. With the solver's default 1/6 (CONTACT's
-/// discretisation, issue 9) the standard table failed its validation against direct solves
+/// discretisation) the standard table failed its validation against direct solves
 /// (`standard_table_matches_direct_solves_at_random_points`: max |error| Fy/(mu N) 0.036 against
 /// the bound 0.03; docs/validation.md "Creep forces"), so the table keeps 1/2 until its nodes
 /// are refined. Its Richardson extrapolation removes most of the offset's effect (the

@@ -851,7 +851,7 @@ mod tests {
 
     #[test]
     fn creepages_are_taken_at_the_contact_point() {
-        // Issue 7 item 1. A wheelset shifted 11 mm towards its left rail (flange contact of
+        // A wheelset shifted 11 mm towards its left rail (flange contact of
         // S1002 on UIC60, onset 10.7 mm) and yawed -5.7 mrad, as the leading wheelset in the
         // paper's circle, rolling steadily on rigid rails: at the true contact point the wheel's
         // material moves tangentially to both surfaces (rigid rolling of a body of revolution
@@ -897,7 +897,7 @@ mod tests {
 
     #[test]
     fn eccentricity_is_measured_from_the_torsion_centre() {
-        // Issue 7 item 2. (a) CHN60 is built about its axis (y = 0 before the 1:40 cant): its
+        // (a) CHN60 is built about its axis (y = 0 before the 1:40 cant): its
         // torsion centre must be the canted image of (0, h_R), exactly. (b) UIC60 (the benchmark
         // file, canted): the head's centre line lies ~6.5 mm to the gauge side of the canted
         // profile's top (the issue's measurement), so a tread contact just gauge side of the top
@@ -953,7 +953,7 @@ mod tests {
 
     #[test]
     fn each_rail_moves_its_own_contacts() {
-        // Issue 7 item 3. Moving only the left rail laterally (0.5 mm at the leading wheelset,
+        // Moving only the left rail laterally (0.5 mm at the leading wheelset,
         // its first lateral mode) must move the left wheels' contacts by that much relative to
         // their rail and leave the right wheels' contacts as they were (the mean of both rails
         // moved each by 0.25 mm).

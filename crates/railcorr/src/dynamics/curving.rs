@@ -1,8 +1,8 @@
 //! Quasi-static curving equilibrium: the steady state of the half car in a circular curve,
 //! found directly as the state in which every acceleration of the vehicle vanishes, on rigid
 //! rails, by damped Newton iteration — an independent check of the steady curving that the
-//! time integration of the coupled system reaches (issue 3: "a quasi-static curving equilibrium
-//! of the same model computed independently").
+//! time integration of the coupled system reaches (a quasi-static curving equilibrium of the
+//! same model, computed independently of the time integration).
 //!
 //! Same forces as the passage (vehicle Eqs. 1–13, profile contact geometry, Eq. 19, creepages,
 //! Shen–Hedrick–Elkins, Eq. 20) through `CoupledSystem::accelerations`, but a different

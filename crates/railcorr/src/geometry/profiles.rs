@@ -464,7 +464,7 @@ impl Profile {
     /// slope dz/dy and its parameter s; None when the point lies beyond the profile's ends or
     /// the profile runs along the normal there. The parameter is the arc length of the
     /// spline, so `dF/ds = q'(s) . T` is the cosine between the two tangents: one Newton
-    /// iteration per digit pair, no inner solve for y (`crate::wear::patch_gap`, issue 10).
+    /// iteration per digit pair, no inner solve for y (`crate::wear::patch_gap`).
     pub fn along_tangent(
         &self,
         (yc, zc): (f64, f64),

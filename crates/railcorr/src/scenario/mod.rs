@@ -329,7 +329,7 @@ section! {
 }
 
 section! {
-    /// Random vertical rail roughness (issue 3 item 6; not in the paper): synthesised from a one-third-octave roughness level spectrum (the form of EN 15610 / ISO 3095, dB re 1 um) or read from measured files; added to the corrugation and dent over the whole track.
+    /// Random vertical rail roughness (not in the paper): synthesised from a one-third-octave roughness level spectrum (the form of EN 15610 / ISO 3095, dB re 1 um) or read from measured files; added to the corrugation and dent over the whole track.
     Roughness, "roughness" {
         /// "none", "spectrum" (sum of cosines with random phases, independent per rail) or "file" (measured, one file per rail).
         kind: String = s("none"), "-", Allowed::Choice(&["none", "spectrum", "file"]), "";

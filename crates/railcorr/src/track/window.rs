@@ -81,8 +81,7 @@ pub const FRONT_BLEND_SPANS: f64 = 2.0;
 /// Front: the old front hinge moves to x = l - d, where the field has w = 0 but a slope; setting
 /// the new last span to zero would leave a kink there, whose sine series converges only as 1/k^2:
 /// its truncated tail is content in the highest modes (k ~ 100, 36 kHz), a kick of the rail's
-/// acceleration under the wheels at every shift (~100 g at the contact point with 100 modes,
-/// issue 7 item 7). Instead the old series itself continues past its hinge (each mode is odd
+/// acceleration under the wheels at every shift (~100 g at the contact point with 100 modes). Instead the old series itself continues past its hinge (each mode is odd
 /// about it: the continuation is the field's odd reflection, C2 for a hinged end's field,
 /// w = w'' = 0), and the moved field is tapered to zero over the front `bf` of the new window
 /// by the C2 smoothstep (`taper`), so that the new end is met smoothly:

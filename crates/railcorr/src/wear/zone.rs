@@ -598,8 +598,8 @@ const TASK_JOBS: usize = 256;
 /// by the dynamics' thread between stretches of integration steps); a finished task's results
 /// are recorded and its wear deposited into the patch's own field, in the order of the
 /// patch's steps. No barrier between patches: while one patch's task runs, the others' tasks
-/// and the dynamics go on (issue 10: the patches of a batch solved together, 5 on 2 threads,
-/// left a thread idle at the end of every batch). Bitwise the same on any thread count and any
+/// and the dynamics go on (patches solved together in batches, 5 on 2 threads, left a thread
+/// idle at the end of every batch). Bitwise the same on any thread count and any
 /// stretch length: each patch's sequence is its own, and a trailing wheel's crossings are
 /// handed over only once the leading wheel on the same rail has deposited every step whose
 /// wear lies within reach of them (`reach_k` rolling steps ahead: the two patches' lengths and
@@ -956,24 +956,9 @@ mod tests {
             .unwrap();
         let scale = params.coefficient / params.density;
         let sg = &surf.grid;
-        // A rail point in the middle of the zone, on each loaded column.
+        // A rail point in the middle of the zone.
         let s_mid = params.zone[0] + 0.02;
         let i_mid = ((s_mid - sg.x0) / sg.dx).round() as usize;
-        let mut checked = 0;
-        for j in 0..g.ny {
-            let expect: f64 = (0..g.nx)
-                .map(|i| ss.frictional_work[j * g.nx + i] * g.dx)
-                .sum::<f64>()
-                * scale;
-            if expect < 1e-3 * ss.frictional_work_total * scale / g.dy {
-                continue;
-            }
-            // The column's rail point: the wear spread between two lateral nodes; compare the
-            // lateral integral over the surface (depth x lateral cell length) at i_mid.
-            let _ = expect;
-            checked += 1;
-        }
-        assert!(checked > 3);
         // Integrated across: volume per unit length along the rail.
         let across: f64 = (0..sg.ny)
             .map(|j| field[i_mid * sg.ny + j] * sg.cell_area(j) / sg.dx)
