@@ -12,7 +12,8 @@
 //! `psi' = G c^3 C23 phi / (mu N)` — and gives `Fx/(mu N)`, `Fy/(mu N)`, `Mz/(mu N c)`. In these
 //! variables the linear theory reads `Fx/(mu N) = -3 xi'`, `Fy/(mu N) = -3 eta' - psi'`, and
 //! saturation begins near `xi', eta' ~ 1` for any load, modulus and friction. The table is
-//! therefore built once per (nu, solver resolution, program version) and cached on disk.
+//! therefore built once per (nu, solver resolution, program version, source of the code that
+//! computes it) and cached on disk.
 //! USETAB normalises with Kalker's C_ij of Table E3; we use the same form with the solver's own
 //! linear coefficients K_ij, computed at each a/b node (small-creepage solves, extrapolated to
 //! zero creepage) and interpolated in a/b like the table: a normalisation that is smooth in
@@ -49,7 +50,8 @@
 //! table's identity (a table built with another offset is rebuilt, not reused).
 //!
 //! **Cache.** One file per table in `$RAILCORR_CACHE`, else `$XDG_CACHE_HOME/railcorr`, else
-//! `~/.cache/railcorr`: a text header saying what it is (format, program version, theory, nu,
+//! `~/.cache/railcorr`: a text header saying what it is (format, program version, code hash
+//! ([`TABLE_CODE_HASH`]), theory, nu,
 //! resolution, nodes, tolerance, checksum, build time), then the values as little-endian f64.
 //! Written to a temporary file and renamed (atomic); a file whose header differs from the one
 //! expected, whose length is wrong or whose checksum fails is rebuilt, never trusted.
@@ -69,6 +71,11 @@ use std::time::Instant;
 
 /// Version of the table's definition (nodes, solves, file layout): bump when any changes.
 pub const FORMAT_VERSION: u32 = 1;
+
+/// Hash of the source of the code the table's values come from (the rolling-contact solver,
+/// Hertz, this module and the patch types; `build.rs`): part of the table's identity and file
+/// name, so that a table computed by other code is rebuilt, never reused.
+pub const TABLE_CODE_HASH: &str = env!("RAILCORR_TABLE_CODE_HASH");
 /// Range of a/b covered by the nodes (clamped outside). Wider than Kalker's Table E3: flange
 /// contacts of S1002 on UIC60 reach a/b ~ 23 (docs/validation.md "Creep forces").
 pub const ASPECT_RANGE: (f64, f64) = (1.0 / 30.0, 30.0);
@@ -165,6 +172,7 @@ impl TableSpec {
             "railcorr creep-force table\n\
              format = {FORMAT_VERSION}\n\
              program = railcorr {}\n\
+             code = {}\n\
              theory = Kalker exact steady rolling (rolling_contact::ContactSolver), Hertz \
              ellipse, quasi-identical bodies, Coulomb f' = f\n\
              poisson = {} (bits {:016x})\n\
@@ -178,6 +186,7 @@ impl TableSpec {
              each node (ln a/b, beta, alpha, t) G = F (1 + 1/|v|) of F = Fx/(mu N), Fy/(mu N), \
              Mz/(mu N c) (t = 0: the linear theory of K)\n",
             crate::VERSION,
+            TABLE_CODE_HASH,
             self.poisson,
             self.poisson.to_bits(),
             self.resolution.0,
@@ -200,7 +209,7 @@ impl TableSpec {
     pub fn file_name(&self) -> String {
         let [na, nt, nz, ne] = self.nodes;
         format!(
-            "kalker-creep-table-v{FORMAT_VERSION}-railcorr{}-nu{:016x}-n{}-{}-{na}x{nt}x{nz}x{ne}-tol{:e}{}.bin",
+            "kalker-creep-table-v{FORMAT_VERSION}-railcorr{}-code{TABLE_CODE_HASH}-nu{:016x}-n{}-{}-{na}x{nt}x{nz}x{ne}-tol{:e}{}.bin",
             crate::VERSION,
             self.poisson.to_bits(),
             self.resolution.0,
