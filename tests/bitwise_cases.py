@@ -113,6 +113,8 @@ def fingerprint(ds) -> dict:
     for k, a in sorted(ds.attrs.items()):
         if k.endswith("_seconds") or k in ("railcorr_version", "scenario_name"):
             continue  # how long a part took, the program's version, where the file was
+        if k == "creep_model" and a.startswith("kalker-table"):
+            a = "kalker-table"  # where its table came from (build time, cache file) varies
         if isinstance(a, str):
             out["attrs"][k] = a if len(a) <= 200 else hashlib.sha256(a.encode()).hexdigest()
         else:

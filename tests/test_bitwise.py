@@ -26,5 +26,7 @@ def test_bitwise_the_same_as_recorded(case):
                     f"{run}.{name}: {w.get('dtype')} {w.get('shape')} max |.| "
                     f"{w.get('max_abs')} -> {v.get('dtype')} {v.get('shape')} {v.get('max_abs')}"
                 )
-        assert fp["attrs"] == want["attrs"], f"{run}: attributes differ"
+        for k in sorted(set(fp["attrs"]) | set(want["attrs"])):
+            if fp["attrs"].get(k) != want["attrs"].get(k):
+                moved.append(f"{run} attribute {k}: {want['attrs'].get(k)} -> {fp['attrs'].get(k)}")
     assert not moved, "not bitwise the same:\n" + "\n".join(moved)

@@ -7,8 +7,8 @@ independent computations, as `test_geometry_benchmark.py` does beside CONTACT fo
 
 1. an independent construction of both profiles in numpy from the arc facts of issue 8 (radii,
    centres; each piece ending at its tangent point with the next, the circle formulas written
-   here, not the engine's ``geometry/profile_arcs.rs``), on a 5 µm grid, placed by the same rules (rail
-   canted 1:40 about its top, gauge point 14 mm below the top, flange back at half the
+   here, not the engine's ``geometry/profile_arcs.rs``), on a 5 µm grid, placed by the same
+   rules (rail canted 1:40 about its top, gauge point 14 mm below the top, flange back at half the
    back-to-back distance), and a brute-force rigid-contact solver: roll by bisection until both
    wheels' minimum vertical gaps are equal (zero yaw), contact at the minimum gap, refined by a
    parabola through the three lowest samples;

@@ -1,4 +1,5 @@
-"""Alignment and vehicle statics through the Python API (engine: track/alignment.rs, vehicle/mod.rs)."""
+"""Alignment and vehicle statics through the Python API (engine: track/alignment.rs,
+vehicle/mod.rs)."""
 
 import math
 

@@ -1,9 +1,9 @@
 """Wheel and rail profiles, wheelset-track contact geometry and Shen-Hedrick-Elkins creep forces.
 
-The physics is in the engine (``crates/railcorr/src/geometry/profiles.rs``, ``geometry/contact_geometry.rs``,
-``creep/``); this module converts to numpy / xarray. SI units; track frame x forward,
-y to the right, z down; wheels ``left`` (y < 0) and ``right``; two candidate contact points per
-wheel, ``tread`` and ``flange`` (the minimum gap over each zone of the wheel profile).
+The physics is in the engine (``crates/railcorr/src/geometry/``, ``creep/``); this module
+converts to numpy / xarray. SI units; track frame x forward, y to the right, z down; wheels
+``left`` (y < 0) and ``right``; two candidate contact points per wheel, ``tread`` and ``flange``
+(the minimum gap over each zone of the wheel profile).
 """
 
 from __future__ import annotations

@@ -106,8 +106,8 @@ def crosses_wear_zone(
 ) -> str | None:
     """None if in a run from bogie `start` to `end` (m; None: the defaults of ``run``) every
     wheel crosses the whole wear zone, the condition of the wear engine
-    (crates/railcorr/src/wear/evolution.rs, ``Evolution::new``): the leading wheelset starts at least
-    half a contact grid (grid_nx x grid_dx / 2) before the zone and the trailing wheelset ends
+    (crates/railcorr/src/wear/evolution.rs, ``Evolution::new``): the leading wheelset starts at
+    least half a contact grid (grid_nx x grid_dx / 2) before the zone and the trailing wheelset ends
     past it. Otherwise why not, in words."""
     lt = sc["vehicle"]["half_wheelbase"]
     s0 = lt if start is None else float(start)
