@@ -1731,4 +1731,6 @@ impl ContactSolver {
 }
 
 #[cfg(test)]
+mod bitwise_tests;
+#[cfg(test)]
 mod tests;
