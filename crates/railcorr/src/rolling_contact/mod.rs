@@ -21,9 +21,9 @@ pub mod tangential_cg;
 
 use influence::{Component, InfluenceOperator, Kernel, PairOperator, RowSpans};
 pub use normal::NormalCondition;
-use normal::{solve_normal, NormalPcg, NormalWorkspace};
+use normal::{solve_normal, NormalOutcome, NormalPcg, NormalWorkspace};
 use std::fmt;
-use tangential::{solve_coulomb, solve_coulomb_with, Spans, TangentialKernels};
+use tangential::{solve_coulomb, solve_coulomb_with, CoulombOutcome, Spans, TangentialKernels};
 use tangential_cg::{solve_tangential_cg, CgWorkspace, TangentialOperator};
 
 /// Bad input or a contact that cannot be solved; the message names the argument, the value,
@@ -455,18 +455,17 @@ impl TangentialOps {
             k,
         }
     }
-    /// (ox, oy) += A (px, py); tmp is scratch.
-    #[allow(clippy::too_many_arguments)]
+    /// `(ox, oy) += sign A (px, py)` (m, tractions in Pa), `p = [px, py]`, `o = [ox, oy]`;
+    /// `tmp` is scratch, `nnz` the number of non-zero sources (the choice of the product).
     fn add_apply(
         &mut self,
-        px: &[f64],
-        py: &[f64],
-        ox: &mut [f64],
-        oy: &mut [f64],
+        p: [&[f64]; 2],
+        o: [&mut [f64]; 2],
         tmp: &mut [f64],
         sign: f64,
         nnz: usize,
     ) {
+        let ([px, py], [ox, oy]) = (p, o);
         self.o11.apply(px, tmp, nnz);
         ox.iter_mut()
             .zip(tmp.iter())
@@ -521,18 +520,42 @@ fn coupling_kernel(grid: &Grid, m: &Material, c: Component, shift: f64) -> Kerne
     )
 }
 
+/// A13 and A23 of one offset: the tangential displacement difference due to pressure.
+struct CouplingPair {
+    o13: InfluenceOperator,
+    o23: InfluenceOperator,
+}
+
+impl CouplingPair {
+    /// `(sx, sy) += sign (A13 pn, A23 pn)` (m, pressure in Pa), `s = [sx, sy]`; `tmp` is
+    /// scratch, `nnz` the number of non-zero sources.
+    fn add(&mut self, pn: &[f64], s: [&mut [f64]; 2], tmp: &mut [f64], sign: f64, nnz: usize) {
+        let [sx, sy] = s;
+        self.o13.apply(pn, tmp, nnz);
+        sx.iter_mut()
+            .zip(tmp.iter())
+            .for_each(|(o, t)| *o += sign * t);
+        self.o23.apply(pn, tmp, nnz);
+        sy.iter_mut()
+            .zip(tmp.iter())
+            .for_each(|(o, t)| *o += sign * t);
+    }
+}
+
 /// The coupling of dissimilar materials (K != 0): the tangential displacement difference due
 /// to pressure, A13 and A23, and through A31 = -A13, A32 = -A23 the normal one due to the
 /// tangential tractions (Kalker 1990 §1.5, §5.2), with the work arrays of the outer iteration.
 struct CouplingOps {
+    /// The grid, the material and the FFT threshold the kernels are built for.
+    grid: Grid,
+    material: Material,
+    fft_threshold: usize,
     /// A13(0), A23(0) (transient, shift, and the normal problem).
-    o13: InfluenceOperator,
-    o23: InfluenceOperator,
+    zero: CouplingPair,
     /// Steady rolling: A13(0) - A13(dx), A23(0) - A23(dx).
-    s13: InfluenceOperator,
-    s23: InfluenceOperator,
+    steady: CouplingPair,
     /// Transient: A13(step), A23(step), with the step they were built for.
-    shifted: Option<(f64, InfluenceOperator, InfluenceOperator)>,
+    shifted: Option<(f64, CouplingPair)>,
     /// The gap seen by the normal problem, h + A31 px + A32 py (m).
     gap: Vec<f64>,
     /// State at the start of the outer iteration (Pa).
@@ -552,10 +575,17 @@ impl CouplingOps {
         let s23 = k23.combined(&coupling_kernel(grid, m, Component::A23, grid.dx), 1.0);
         let n = grid.len();
         CouplingOps {
-            o13: InfluenceOperator::new(k13, fft_threshold),
-            o23: InfluenceOperator::new(k23, fft_threshold),
-            s13: InfluenceOperator::new(s13, fft_threshold),
-            s23: InfluenceOperator::new(s23, fft_threshold),
+            grid: *grid,
+            material: *m,
+            fft_threshold,
+            zero: CouplingPair {
+                o13: InfluenceOperator::new(k13, fft_threshold),
+                o23: InfluenceOperator::new(k23, fft_threshold),
+            },
+            steady: CouplingPair {
+                o13: InfluenceOperator::new(s13, fft_threshold),
+                o23: InfluenceOperator::new(s23, fft_threshold),
+            },
             shifted: None,
             gap: vec![0.0; n],
             p_old: vec![0.0; n],
@@ -566,57 +596,76 @@ impl CouplingOps {
         }
     }
 
-    /// (sx, sy) += sign (o13 pn, o23 pn).
-    #[allow(clippy::too_many_arguments)]
-    fn add_tangential(
-        o13: &mut InfluenceOperator,
-        o23: &mut InfluenceOperator,
-        pn: &[f64],
-        sx: &mut [f64],
-        sy: &mut [f64],
-        tmp: &mut [f64],
-        sign: f64,
-        nnz: usize,
-    ) {
-        o13.apply(pn, tmp, nnz);
-        sx.iter_mut()
-            .zip(tmp.iter())
-            .for_each(|(o, t)| *o += sign * t);
-        o23.apply(pn, tmp, nnz);
-        sy.iter_mut()
-            .zip(tmp.iter())
-            .for_each(|(o, t)| *o += sign * t);
-    }
-
-    /// (sx, sy) -= A_t3(step) p'_n, building the shifted kernels when the step changes.
-    #[allow(clippy::too_many_arguments)]
+    /// `(sx, sy) -= A_t3(step) p'_n` (m), `s = [sx, sy]`, the previous pressure `pn_prev` (Pa)
+    /// seen from each particle's previous position, building the shifted kernels when the
+    /// step (m) changes.
     fn add_shifted(
         &mut self,
-        grid: &Grid,
-        m: &Material,
         step: f64,
-        fft_threshold: usize,
         pn_prev: &[f64],
-        sx: &mut [f64],
-        sy: &mut [f64],
+        s: [&mut [f64]; 2],
         tmp: &mut [f64],
         nnz: usize,
     ) {
-        if !matches!(&self.shifted, Some((s, _, _)) if *s == step) {
+        if !matches!(&self.shifted, Some((st, _)) if *st == step) {
+            let (grid, m, fft_threshold) = (&self.grid, &self.material, self.fft_threshold);
             self.shifted = Some((
                 step,
-                InfluenceOperator::new(
-                    coupling_kernel(grid, m, Component::A13, step),
-                    fft_threshold,
-                ),
-                InfluenceOperator::new(
-                    coupling_kernel(grid, m, Component::A23, step),
-                    fft_threshold,
-                ),
+                CouplingPair {
+                    o13: InfluenceOperator::new(
+                        coupling_kernel(grid, m, Component::A13, step),
+                        fft_threshold,
+                    ),
+                    o23: InfluenceOperator::new(
+                        coupling_kernel(grid, m, Component::A23, step),
+                        fft_threshold,
+                    ),
+                },
             ));
         }
-        let (_, o13, o23) = self.shifted.as_mut().expect("built above");
-        CouplingOps::add_tangential(o13, o23, pn_prev, sx, sy, tmp, -1.0, nnz);
+        let (_, pair) = self.shifted.as_mut().expect("built above");
+        pair.add(pn_prev, s, tmp, -1.0, nnz);
+    }
+
+    /// The start of an outer iteration: keeps the present pressure and tractions (Pa) and
+    /// sets the gap seen by the normal problem, `h + A31 px + A32 py` (m), the tractions held
+    /// (Kalker 1990 §1.5: A31 = -A13, A32 = -A23).
+    fn start_pass(&mut self, h: &[f64], out: &ContactSolution, tmp: &mut [f64]) {
+        self.p_old.copy_from_slice(&out.pressure);
+        self.tx_old.copy_from_slice(&out.traction_x);
+        self.ty_old.copy_from_slice(&out.traction_y);
+        // the gap seen by the normal problem: h + A31 px + A32 py (tractions held)
+        self.gap.copy_from_slice(h);
+        let nnz_t = out.pressure.iter().filter(|p| **p > 0.0).count();
+        let (o13, o23, gap) = (&mut self.zero.o13, &mut self.zero.o23, &mut self.gap);
+        for (op, t) in [(o13, &out.traction_x), (o23, &out.traction_y)] {
+            op.apply(t, tmp, nnz_t.max(1));
+            gap.iter_mut().zip(&*tmp).for_each(|(gv, u)| *gv -= u); // A31 = -A13 (odd kernel)
+        }
+    }
+
+    /// The change of the last outer iteration: (relative L1 change of the pressure, largest
+    /// traction change / (f max p3)) (-), `mu_static` = f.
+    fn change(&self, out: &ContactSolution, mu_static: f64) -> (f64, f64) {
+        let n = out.pressure.len();
+        let psum: f64 = out.pressure.iter().sum::<f64>().max(f64::MIN_POSITIVE);
+        let dp = out
+            .pressure
+            .iter()
+            .zip(&self.p_old)
+            .map(|(a, b)| (a - b).abs())
+            .sum::<f64>()
+            / psum;
+        let pmax = out.pressure.iter().cloned().fold(0.0, f64::max);
+        let tscale = (mu_static * pmax).max(f64::MIN_POSITIVE);
+        let mut dt: f64 = 0.0;
+        for k in 0..n {
+            dt = dt
+                .max((out.traction_x[k] - self.tx_old[k]).abs())
+                .max((out.traction_y[k] - self.ty_old[k]).abs());
+        }
+        dt /= tscale;
+        (dp, dt)
     }
 }
 
@@ -646,6 +695,155 @@ impl History {
             && prev.traction_x == self.last[1]
             && prev.traction_y == self.last[2]
     }
+    /// The warm start `2 p' - p''` (Pa) of pressure (clamped p >= 0, and 0 where the last
+    /// step had no contact) and tractions: the linear extrapolation in time.
+    fn extrapolate(&self, out: &mut ContactSolution) {
+        let hs = self;
+        for k in 0..out.pressure.len() {
+            let pk = 2.0 * hs.last[0][k] - hs.before[0][k];
+            out.pressure[k] = if hs.last[0][k] > 0.0 {
+                pk.max(0.0)
+            } else {
+                0.0
+            };
+            out.traction_x[k] = 2.0 * hs.last[1][k] - hs.before[1][k];
+            out.traction_y[k] = 2.0 * hs.last[2][k] - hs.before[2][k];
+        }
+    }
+}
+
+/// The normal solvers of the two paths with their work arrays.
+struct NormalSolvers {
+    /// A33 with its product (line Gauss-Seidel path).
+    op33: InfluenceOperator,
+    ws: NormalWorkspace,
+    /// CG path: the preconditioned normal solver.
+    pcg: Option<NormalPcg>,
+}
+
+impl NormalSolvers {
+    /// The normal problem on the gap `gap` (m), element area `area` (m^2): the pressure `p`
+    /// (Pa; in: the first guess) and the normal displacement difference `u = A33 p` (m), by
+    /// the preconditioned CG on the CG path, else by Polonsky–Keer's CG
+    /// ([`normal::solve_normal`]), to the tolerance and limit of `settings`.
+    fn solve(
+        &mut self,
+        gap: &[f64],
+        area: f64,
+        cond: NormalCondition,
+        settings: &Settings,
+        p: &mut [f64],
+        u: &mut [f64],
+    ) -> NormalOutcome {
+        match self.pcg.as_mut() {
+            Some(pcg) => pcg.solve(
+                gap,
+                area,
+                cond,
+                p,
+                u,
+                settings.tol_normal,
+                settings.max_iter_normal,
+                settings.displacements,
+            ),
+            None => solve_normal(
+                &mut self.op33,
+                gap,
+                area,
+                cond,
+                p,
+                u,
+                &mut self.ws,
+                settings.tol_normal,
+                settings.max_iter_normal,
+                false,
+            ),
+        }
+    }
+}
+
+/// The iteration counts, residuals and convergence of one step's normal and tangential
+/// problems, summed over the outer iterations of dissimilar materials.
+struct Passes {
+    outer: usize,
+    normal: usize,
+    tangential: usize,
+    friction: usize,
+    changes_friction: usize,
+    converged_normal: bool,
+    converged_tangential: bool,
+    converged_coupling: bool,
+    residual_normal: f64,
+    residual_tangential: f64,
+    residual_coupling: f64,
+}
+
+impl Passes {
+    fn new(coupled: bool) -> Self {
+        Passes {
+            outer: 0,
+            normal: 0,
+            tangential: 0,
+            friction: 0,
+            changes_friction: 0,
+            converged_normal: true,
+            converged_tangential: true,
+            converged_coupling: !coupled,
+            residual_normal: 0.0,
+            residual_tangential: 0.0,
+            residual_coupling: 0.0,
+        }
+    }
+    fn add_normal(&mut self, no: &NormalOutcome) {
+        self.normal += no.iterations;
+        self.converged_normal = no.converged;
+        self.residual_normal = no.residual;
+    }
+    fn add_tangential(&mut self, co: &CoulombOutcome) {
+        self.tangential += co.tangential.iterations;
+        self.friction += co.iterations;
+        self.changes_friction = co.changes;
+        self.converged_tangential = co.converged;
+        self.residual_tangential = co.tangential.residual;
+    }
+    fn record(&self, out: &mut ContactSolution) {
+        out.iterations_normal = self.normal;
+        out.residual_normal = self.residual_normal;
+        out.iterations_tangential = self.tangential;
+        out.residual_tangential = self.residual_tangential;
+        out.iterations_coupling = self.outer;
+        out.residual_coupling = self.residual_coupling;
+        out.iterations_friction = self.friction;
+        out.changes_friction = self.changes_friction;
+        out.converged =
+            self.converged_normal && self.converged_tangential && self.converged_coupling;
+    }
+}
+
+/// The pressure's warm start (Pa): the previous step's, else what `out` holds if it has a
+/// contact, else 0.
+fn warm_start_pressure(previous: Option<&ContactSolution>, out: &mut ContactSolution) {
+    match previous {
+        Some(prev) => out.pressure.copy_from_slice(&prev.pressure),
+        None => {
+            if out.pressure.iter().all(|p| *p <= 0.0) {
+                out.pressure.iter_mut().for_each(|p| *p = 0.0);
+            }
+        }
+    }
+}
+
+/// The kernels of the tangential problem's matrix C: `A(0) - A(dx)` for steady rolling,
+/// `A(0)` for a transient step or a shift.
+fn slip_kernels<'a>(
+    motion: Motion,
+    steady: &'a TangentialKernels,
+    zero: &'a TangentialKernels,
+) -> &'a TangentialKernels {
+    match motion {
+        Motion::Steady { .. } => steady,
+        _ => zero,
+    }
 }
 
 /// The rolling-contact solver of one patch: influence coefficients (computed once per grid and
@@ -654,7 +852,8 @@ pub struct ContactSolver {
     grid: Grid,
     material: Material,
     pub settings: Settings,
-    op33: InfluenceOperator,
+    /// The normal problem's solvers.
+    normal: NormalSolvers,
     /// Tangential operators at zero offset (transient, shift, displacements).
     t0: TangentialOps,
     /// Steady rolling: A(dx), the displacement at the leading neighbour (lagged, see solve).
@@ -675,9 +874,6 @@ pub struct ContactSolver {
     wy: Vec<f64>,
     /// Dissimilar materials only (K != 0).
     coupling: Option<CouplingOps>,
-    ws: NormalWorkspace,
-    /// CG path: the preconditioned normal solver.
-    pcg: Option<NormalPcg>,
     spans: Spans,
     tmp: Vec<f64>,
     /// Traction bound of each element (Pa) and the state it was set from (Coulomb friction).
@@ -747,21 +943,24 @@ impl ContactSolver {
             )
         });
         Ok(ContactSolver {
-            pcg: cg_path.then(|| {
-                let big = Kernel::new(
-                    Component::A33,
-                    grid.nx + 1,
-                    grid.ny + 1,
-                    grid.dx,
-                    grid.dy,
-                    material.shear_modulus,
-                    material.poisson,
-                    material.coupling,
-                    0.0,
-                );
-                NormalPcg::new(&k33, &big, settings.fft_cost)
-            }),
-            op33: InfluenceOperator::new(k33, if cg_path { 0 } else { settings.fft_threshold }),
+            normal: NormalSolvers {
+                pcg: cg_path.then(|| {
+                    let big = Kernel::new(
+                        Component::A33,
+                        grid.nx + 1,
+                        grid.ny + 1,
+                        grid.dx,
+                        grid.dy,
+                        material.shear_modulus,
+                        material.poisson,
+                        material.coupling,
+                        0.0,
+                    );
+                    NormalPcg::new(&k33, &big, settings.fft_cost)
+                }),
+                op33: InfluenceOperator::new(k33, if cg_path { 0 } else { settings.fft_threshold }),
+                ws: NormalWorkspace::new(n),
+            },
             pair0,
             cg: CgWorkspace::new(n),
             history: History::new(n),
@@ -785,7 +984,6 @@ impl ContactSolver {
             } else {
                 None
             },
-            ws: NormalWorkspace::new(n),
             spans: Spans::new(grid.ny),
             tmp: vec![0.0; n],
             bound: vec![0.0; n],
@@ -818,77 +1016,67 @@ impl ContactSolver {
         previous: Option<&ContactSolution>,
         out: &mut ContactSolution,
     ) -> Result<(), ContactError> {
-        let g = self.grid;
-        let n = g.len();
         self.validate(problem, previous, out)?;
-        let area = g.dx * g.dy;
-        let h = problem.gap;
+        warm_start_pressure(previous, out);
+        match problem.method {
+            Method::Fastsim => self.solve_fastsim(problem, out),
+            Method::Kalker => self.solve_kalker(problem, previous, out),
+        }
+    }
 
-        // ---- warm start ----
-        match previous {
-            Some(prev) => out.pressure.copy_from_slice(&prev.pressure),
-            None => {
-                if out.pressure.iter().all(|p| *p <= 0.0) {
-                    out.pressure.iter_mut().for_each(|p| *p = 0.0);
-                }
-            }
+    /// One step of Kalker's exact theory (Kalker 1990 Ch. 5, as in CONTACT): the tangential
+    /// warm start, the part of the slip independent of the present tractions (the rigid slip W
+    /// of Eq. 24 and the previous step's displacement), the normal and the tangential problem
+    /// (alternated for dissimilar materials), then the slip, the frictional work, the
+    /// displacements and the totals of the solution.
+    fn solve_kalker(
+        &mut self,
+        problem: &ContactProblem,
+        previous: Option<&ContactSolution>,
+        out: &mut ContactSolution,
+    ) -> Result<(), ContactError> {
+        let chained = self.warm_start_tangential(problem, previous, out);
+        let step = self.rigid_slip(problem.motion);
+        let deferred = self.subtract_previous_displacement(problem.motion, previous);
+        if let Some(cp) = self.coupling.as_mut() {
+            cp.base0_x.copy_from_slice(&self.base_x);
+            cp.base0_y.copy_from_slice(&self.base_y);
         }
-        if problem.method == Method::Fastsim {
-            return self.solve_fastsim(problem, out);
+        self.solve_coupled(problem, previous, deferred, out)?;
+        self.slip_and_work(problem, previous, step, out);
+        if self.settings.displacements {
+            self.tangential_displacements(out);
         }
+        out.motion = Some(problem.motion);
+        self.totals(out);
+        self.record_history(problem.motion, chained, out);
+        Ok(())
+    }
+
+    /// The first guess of the tangential problem: the previous step's tractions (Pa) and
+    /// element states, or the old contents of `out`; on the CG path, for a transient step that
+    /// continues this solver's own chain of solutions, the linear extrapolation in time of the
+    /// last two (`Settings::extrapolate`). Non-finite tractions are reset to 0. Returns whether
+    /// the chain continues (for [`ContactSolver::record_history`]).
+    fn warm_start_tangential(
+        &mut self,
+        problem: &ContactProblem,
+        previous: Option<&ContactSolution>,
+        out: &mut ContactSolution,
+    ) -> bool {
+        let n = self.grid.len();
         // initial tractions: the previous step's (transient warm start) or the old contents
         if let Some(prev) = previous {
             out.traction_x.copy_from_slice(&prev.traction_x);
             out.traction_y.copy_from_slice(&prev.traction_y);
-            match problem.motion {
-                Motion::Transient { rolling_step, .. }
-                    if problem.friction.kinetic_coef < problem.friction.static_coef =>
-                {
-                    // f' < f: the incoming states are the memory of slip (solve_coulomb), and
-                    // that memory is the material particle's: the particle now at x was at
-                    // x + rolling_step in the previous step (Eq. 24's path). Taken from the
-                    // same grid element instead, a transient sequence with dq = dx could settle
-                    // on a partition that the steady solution of the same discretisation does
-                    // not have (a particle re-adhering at a stick traction above f' p3 it had
-                    // never fallen below; found with CONTACT's spin offset 1/6, issue 9). As
-                    // CONTACT, whose memory of the previous time (muv, sv, uv) is shifted by dq
-                    // along the rolling direction in set_prev_data (src/m_sdis.f90, via
-                    // gf3_dq_shift, src/m_gridfunc.f90); states are discrete, so the element
-                    // holding x + dq is taken; a particle from beyond the grid comes from
-                    // outside the contact.
-                    let m = (rolling_step / g.dx).round() as usize;
-                    for j in 0..g.ny {
-                        for i in 0..g.nx {
-                            out.state[j * g.nx + i] = if i + m < g.nx {
-                                prev.state[j * g.nx + i + m]
-                            } else {
-                                tangential::OUTSIDE
-                            };
-                        }
-                    }
-                }
-                // f' = f: the states only seed the partition, the grid's own is the better guess
-                // (like the tractions)
-                _ => out.state.copy_from_slice(&prev.state),
-            }
+            self.incoming_states(problem, prev, out);
         }
         // CG path, transient: the chain of this solver's own solutions continues
         let chained = self.pair0.is_some()
             && matches!(problem.motion, Motion::Transient { .. })
             && previous.is_some_and(|prev| self.history.continues(prev));
         if chained && self.settings.extrapolate && self.history.have_before {
-            // linear extrapolation in time of pressure and tractions (clamped p >= 0)
-            let hs = &self.history;
-            for k in 0..n {
-                let pk = 2.0 * hs.last[0][k] - hs.before[0][k];
-                out.pressure[k] = if hs.last[0][k] > 0.0 {
-                    pk.max(0.0)
-                } else {
-                    0.0
-                };
-                out.traction_x[k] = 2.0 * hs.last[1][k] - hs.before[1][k];
-                out.traction_y[k] = 2.0 * hs.last[2][k] - hs.before[2][k];
-            }
+            self.history.extrapolate(out);
         }
         for k in 0..n {
             if !out.traction_x[k].is_finite() || !out.traction_y[k].is_finite() {
@@ -896,9 +1084,60 @@ impl ContactSolver {
                 out.traction_y[k] = 0.0;
             }
         }
+        chained
+    }
 
-        // ---- the part of the slip independent of the present tractions ----
-        let (creep, step) = match problem.motion {
+    /// Kinetic friction's memory of slip: the element states (0 outside, 1 stick, 2 slip) the
+    /// step starts from. With f' < f the states decide each element's traction bound (f p3 in
+    /// stick, f' p3 in slip, [`tangential::solve_coulomb`]) and are carried with the material
+    /// particles; with f' = f they only seed the partition.
+    fn incoming_states(
+        &self,
+        problem: &ContactProblem,
+        prev: &ContactSolution,
+        out: &mut ContactSolution,
+    ) {
+        let g = self.grid;
+        match problem.motion {
+            Motion::Transient { rolling_step, .. }
+                if problem.friction.kinetic_coef < problem.friction.static_coef =>
+            {
+                // f' < f: the incoming states are the memory of slip (solve_coulomb), and
+                // that memory is the material particle's: the particle now at x was at
+                // x + rolling_step in the previous step (Eq. 24's path). Taken from the
+                // same grid element instead, a transient sequence with dq = dx could settle
+                // on a partition that the steady solution of the same discretisation does
+                // not have (a particle re-adhering at a stick traction above f' p3 it had
+                // never fallen below; found with CONTACT's spin offset 1/6). As
+                // CONTACT, whose memory of the previous time (muv, sv, uv) is shifted by dq
+                // along the rolling direction in set_prev_data (src/m_sdis.f90, via
+                // gf3_dq_shift, src/m_gridfunc.f90); states are discrete, so the element
+                // holding x + dq is taken; a particle from beyond the grid comes from
+                // outside the contact.
+                let m = (rolling_step / g.dx).round() as usize;
+                for j in 0..g.ny {
+                    for i in 0..g.nx {
+                        out.state[j * g.nx + i] = if i + m < g.nx {
+                            prev.state[j * g.nx + i + m]
+                        } else {
+                            tangential::OUTSIDE
+                        };
+                    }
+                }
+            }
+            // f' = f: the states only seed the partition, the grid's own is the better guess
+            // (like the tractions)
+            _ => out.state.copy_from_slice(&prev.state),
+        }
+    }
+
+    /// The rigid slip of the step into `base` (m): Eq. 24's `W = (xi - phi y, eta + phi x)
+    /// step` for rolling (steady: per element length dx; transient: per rolling step), the
+    /// prescribed shift (sx, sy) for a shift. Returns the step (m; 0 for a shift), the
+    /// divisor of the slip per unit rolled distance.
+    fn rigid_slip(&mut self, motion: Motion) -> f64 {
+        let g = self.grid;
+        let (creep, step) = match motion {
             Motion::Steady { creepage } => (creepage, g.dx),
             Motion::Transient {
                 creepage,
@@ -909,7 +1148,7 @@ impl ContactSolver {
         for j in 0..g.ny {
             for i in 0..g.nx {
                 let k = j * g.nx + i;
-                match problem.motion {
+                match motion {
                     Motion::Shift { shift } => {
                         self.base_x[k] = shift[0];
                         self.base_y[k] = shift[1];
@@ -927,16 +1166,32 @@ impl ContactSolver {
                 }
             }
         }
-        // the previous displacement difference at each particle's previous position (CG path,
-        // identical materials: after the normal problem, only where slip is read)
-        let mut deferred: Option<f64> = None;
-        if let Some(prev) = previous {
-            let nnz_prev = prev.pressure.iter().filter(|p| **p > 0.0).count();
-            match problem.motion {
-                Motion::Transient { rolling_step, .. } if self.pair0.is_some() => {
+        step
+    }
+
+    /// The previous step's part of the slip (Kalker 1990 Ch. 5; the paper's Eq. 27): `base -=
+    /// A(step) p'` for a transient step (the previous tractions' displacement difference at
+    /// each particle's previous position, x + step) and `base -= A(0) p'` for a shift, with,
+    /// for dissimilar materials, the previous pressure's tangential displacement `A_t3 p'_n`
+    /// (m). Steady rolling has none. Returns the rolling step (m) when the product is deferred
+    /// until the contact area is known (CG path, identical materials: only the slip on the
+    /// contact area and on the elements leaving it is read, see
+    /// [`ContactSolver::subtract_shifted_pair`]).
+    fn subtract_previous_displacement(
+        &mut self,
+        motion: Motion,
+        previous: Option<&ContactSolution>,
+    ) -> Option<f64> {
+        let prev = previous?;
+        let g = self.grid;
+        let nnz_prev = prev.pressure.iter().filter(|p| **p > 0.0).count();
+        let mut deferred = None;
+        match motion {
+            Motion::Transient { rolling_step, .. } => {
+                if self.pair0.is_some() {
                     if self.coupling.is_none() {
                         // identical materials: the slip is read on the present contact area
-                        // (and the elements leaving it), known after the normal problem (below)
+                        // (and the elements leaving it), known after the normal problem
                         deferred = Some(rolling_step);
                     } else {
                         self.subtract_shifted_pair(
@@ -946,22 +1201,7 @@ impl ContactSolver {
                             None,
                         );
                     }
-                    if let Some(cp) = self.coupling.as_mut() {
-                        // - A_t3(step) p'_n: the previous pressure's tangential displacement
-                        cp.add_shifted(
-                            &g,
-                            &self.material,
-                            rolling_step,
-                            self.settings.fft_threshold,
-                            &prev.pressure,
-                            &mut self.base_x,
-                            &mut self.base_y,
-                            &mut self.tmp,
-                            nnz_prev,
-                        );
-                    }
-                }
-                Motion::Transient { rolling_step, .. } => {
+                } else {
                     let rebuild = match &self.shifted {
                         Some((s, _)) => *s != rolling_step,
                         None => true,
@@ -975,131 +1215,73 @@ impl ContactSolver {
                     }
                     let ops = &mut self.shifted.as_mut().expect("built above").1;
                     ops.add_apply(
-                        &prev.traction_x,
-                        &prev.traction_y,
-                        &mut self.base_x,
-                        &mut self.base_y,
+                        [&prev.traction_x, &prev.traction_y],
+                        [&mut self.base_x, &mut self.base_y],
                         &mut self.tmp,
                         -1.0,
                         nnz_prev,
                     );
-                    if let Some(cp) = self.coupling.as_mut() {
-                        // - A_t3(step) p'_n: the previous pressure's tangential displacement
-                        cp.add_shifted(
-                            &g,
-                            &self.material,
-                            rolling_step,
-                            self.settings.fft_threshold,
-                            &prev.pressure,
-                            &mut self.base_x,
-                            &mut self.base_y,
-                            &mut self.tmp,
-                            nnz_prev,
-                        );
-                    }
                 }
-                Motion::Shift { .. } => {
-                    self.t0.add_apply(
-                        &prev.traction_x,
-                        &prev.traction_y,
-                        &mut self.base_x,
-                        &mut self.base_y,
+                if let Some(cp) = self.coupling.as_mut() {
+                    // - A_t3(step) p'_n: the previous pressure's tangential displacement
+                    cp.add_shifted(
+                        rolling_step,
+                        &prev.pressure,
+                        [&mut self.base_x, &mut self.base_y],
                         &mut self.tmp,
-                        -1.0,
                         nnz_prev,
                     );
-                    if let Some(cp) = self.coupling.as_mut() {
-                        CouplingOps::add_tangential(
-                            &mut cp.o13,
-                            &mut cp.o23,
-                            &prev.pressure,
-                            &mut self.base_x,
-                            &mut self.base_y,
-                            &mut self.tmp,
-                            -1.0,
-                            nnz_prev,
-                        );
-                    }
                 }
-                Motion::Steady { .. } => {}
             }
+            Motion::Shift { .. } => {
+                self.t0.add_apply(
+                    [&prev.traction_x, &prev.traction_y],
+                    [&mut self.base_x, &mut self.base_y],
+                    &mut self.tmp,
+                    -1.0,
+                    nnz_prev,
+                );
+                if let Some(cp) = self.coupling.as_mut() {
+                    cp.zero.add(
+                        &prev.pressure,
+                        [&mut self.base_x, &mut self.base_y],
+                        &mut self.tmp,
+                        -1.0,
+                        nnz_prev,
+                    );
+                }
+            }
+            Motion::Steady { .. } => {}
         }
-        if let Some(cp) = self.coupling.as_mut() {
-            cp.base0_x.copy_from_slice(&self.base_x);
-            cp.base0_y.copy_from_slice(&self.base_y);
-        }
+        deferred
+    }
 
-        // ---- normal and tangential problems; for dissimilar materials (K != 0) alternated
-        // until neither changes (Panagiotopoulos process, Kalker 1990 §5.4; CONTACT's default),
-        // for K = 0 one pass (the problems are uncoupled) ----
+    /// The normal and the tangential problem. For dissimilar materials (K != 0) they are
+    /// alternated until neither changes (Panagiotopoulos process, Kalker 1990 §5.4; CONTACT's
+    /// default), for K = 0 one pass (the problems are uncoupled). `deferred`: the rolling step
+    /// (m) of the previous tractions' product still to subtract once the contact area is known.
+    /// Writes the iteration counts, residuals and convergence into `out`.
+    fn solve_coupled(
+        &mut self,
+        problem: &ContactProblem,
+        previous: Option<&ContactSolution>,
+        deferred: Option<f64>,
+        out: &mut ContactSolution,
+    ) -> Result<(), ContactError> {
         let coupled = self.coupling.is_some();
         let max_outer = if coupled {
             self.settings.max_iter_coupling.max(1)
         } else {
             1
         };
-        let (mut it_n, mut it_t, mut it_f, mut ch_f) = (0usize, 0usize, 0usize, 0usize);
-        let (mut conv_n, mut conv_t, mut conv_c) = (true, true, !coupled);
-        let mut outer = 0usize;
-        let mut res_c = 0.0;
-        let mut no_residual = 0.0;
-        let mut to_residual = 0.0;
-        while outer < max_outer {
-            outer += 1;
+        let mut passes = Passes::new(coupled);
+        while passes.outer < max_outer {
+            passes.outer += 1;
             if let Some(cp) = self.coupling.as_mut() {
-                cp.p_old.copy_from_slice(&out.pressure);
-                cp.tx_old.copy_from_slice(&out.traction_x);
-                cp.ty_old.copy_from_slice(&out.traction_y);
-                // the gap seen by the normal problem: h + A31 px + A32 py (tractions held)
-                cp.gap.copy_from_slice(h);
-                let nnz_t = out.pressure.iter().filter(|p| **p > 0.0).count();
-                let (o13, o23, gap) = (&mut cp.o13, &mut cp.o23, &mut cp.gap);
-                for (op, t) in [(o13, &out.traction_x), (o23, &out.traction_y)] {
-                    op.apply(t, &mut self.tmp, nnz_t.max(1));
-                    gap.iter_mut().zip(&self.tmp).for_each(|(gv, u)| *gv -= u); // A31 = -A13 (odd kernel)
-                }
+                cp.start_pass(problem.gap, out, &mut self.tmp);
             }
-            let gap: &[f64] = match &self.coupling {
-                Some(cp) => &cp.gap,
-                None => h,
-            };
-            let no = match self.pcg.as_mut() {
-                Some(pcg) => pcg.solve(
-                    gap,
-                    area,
-                    problem.normal,
-                    &mut out.pressure,
-                    &mut out.displacement_n,
-                    self.settings.tol_normal,
-                    self.settings.max_iter_normal,
-                    self.settings.displacements,
-                ),
-                None => solve_normal(
-                    &mut self.op33,
-                    gap,
-                    area,
-                    problem.normal,
-                    &mut out.pressure,
-                    &mut out.displacement_n,
-                    &mut self.ws,
-                    self.settings.tol_normal,
-                    self.settings.max_iter_normal,
-                    false,
-                ),
-            };
-            it_n += no.iterations;
-            conv_n = no.converged;
-            no_residual = no.residual;
-            out.approach = no.approach;
-            for k in 0..n {
-                out.deformed_distance[k] = gap[k] + out.displacement_n[k] - no.approach;
-                // the normal displacement difference includes A31 px + A32 py
-                out.displacement_n[k] += gap[k] - h[k];
-            }
-            if self.settings.check_edges {
-                self.check_edges(&out.pressure)?;
-            }
-            self.spans.update(&out.pressure, g.nx);
+            let no = self.normal_problem(problem, out)?;
+            passes.add_normal(&no);
             if let (Some(step), Some(prev)) = (deferred, previous) {
                 self.subtract_shifted_pair(
                     &prev.traction_x,
@@ -1108,191 +1290,240 @@ impl ContactSolver {
                     Some(&out.pressure),
                 );
             }
-
-            // ---- tangential problem: S = base + C p ----
-            for k in 0..n {
-                if out.pressure[k] <= 0.0 {
-                    out.traction_x[k] = 0.0;
-                    out.traction_y[k] = 0.0;
-                }
-            }
-            let nnz = out.pressure.iter().filter(|p| **p > 0.0).count();
-            if let Some(cp) = self.coupling.as_mut() {
-                // the present pressure's tangential displacement: A_t3(0) p_n, for steady
-                // rolling (A_t3(0) - A_t3(dx)) p_n like the tangential part
-                self.base_x.copy_from_slice(&cp.base0_x);
-                self.base_y.copy_from_slice(&cp.base0_y);
-                let (o13, o23) = match problem.motion {
-                    Motion::Steady { .. } => (&mut cp.s13, &mut cp.s23),
-                    _ => (&mut cp.o13, &mut cp.o23),
-                };
-                CouplingOps::add_tangential(
-                    o13,
-                    o23,
-                    &out.pressure,
-                    &mut self.base_x,
-                    &mut self.base_y,
-                    &mut self.tmp,
-                    1.0,
-                    nnz,
-                );
-            }
-            // f' < f (hysteresis) keeps the line solver: the partition it settles on depends
-            // on the inner solver's path (both satisfy Coulomb's law), and the transient must
-            // settle on the steady one (kinetic_friction_transient_converges_to_steady)
-            let cg_tangential = self.pair0.is_some()
-                && !matches!(problem.motion, Motion::Steady { .. })
-                && problem.friction.kinetic_coef == problem.friction.static_coef;
-            if cg_tangential {
-                let op = self.pair0.as_mut().expect("CG path");
-                let (bx, by, cg) = (&self.base_x, &self.base_y, &mut self.cg);
-                let (px, py, sx, sy) = (
-                    &mut out.traction_x,
-                    &mut out.traction_y,
-                    &mut out.shift_x,
-                    &mut out.shift_y,
-                );
-                let (tol, max_it) = (
-                    self.settings.tol_tangential,
-                    self.settings.max_iter_tangential,
-                );
-                let mu_s = problem.friction.static_coef;
-                let co = solve_coulomb_with(
-                    &out.pressure,
-                    mu_s,
-                    problem.friction.kinetic_coef,
-                    &mut self.bound,
-                    &mut self.designation,
-                    &mut out.state,
-                    self.settings.max_iter_friction,
-                    |bound, state| {
-                        solve_tangential_cg(
-                            op,
-                            &out.pressure,
-                            bound,
-                            mu_s,
-                            bx,
-                            by,
-                            px,
-                            py,
-                            sx,
-                            sy,
-                            state,
-                            cg,
-                            tol,
-                            max_it,
-                        )
-                    },
-                );
-                it_t += co.tangential.iterations;
-                it_f += co.iterations;
-                ch_f = co.changes;
-                conv_t = co.converged;
-                to_residual = co.tangential.residual;
+            let nnz = self.tangential_start(problem.motion, out);
+            let co = if self.uses_cg_tangential(problem) {
+                self.tangential_cg(problem, out)
             } else {
-                out.shift_x.copy_from_slice(&self.base_x);
-                out.shift_y.copy_from_slice(&self.base_y);
-                self.t0.add_apply(
-                    &out.traction_x,
-                    &out.traction_y,
-                    &mut out.shift_x,
-                    &mut out.shift_y,
-                    &mut self.tmp,
-                    1.0,
-                    nnz,
-                );
-                if let Motion::Steady { .. } = problem.motion {
-                    // steady rolling: C = A(0) - A(dx), Kalker's discretisation of w - du/dx
-                    self.tdx.add_apply(
-                        &out.traction_x,
-                        &out.traction_y,
-                        &mut out.shift_x,
-                        &mut out.shift_y,
-                        &mut self.tmp,
-                        -1.0,
-                        nnz,
-                    );
-                }
-                let kernels = match problem.motion {
-                    Motion::Steady { .. } => &self.steady_k,
-                    _ => &self.t0.k,
-                };
-                self.lw.omega = match problem.motion {
-                    Motion::Steady { .. } => 1.0,
-                    _ => self.settings.relaxation,
-                };
-                let co = solve_coulomb(
-                    kernels,
-                    &out.pressure,
-                    problem.friction.static_coef,
-                    problem.friction.kinetic_coef,
-                    &mut self.bound,
-                    &mut self.designation,
-                    &mut out.traction_x,
-                    &mut out.traction_y,
-                    &mut out.shift_x,
-                    &mut out.shift_y,
-                    &mut out.state,
-                    &self.spans,
-                    &mut self.lw,
-                    self.settings.tol_tangential,
-                    self.settings.max_iter_tangential,
-                    self.settings.max_iter_friction,
-                );
-                it_t += co.tangential.iterations;
-                it_f += co.iterations;
-                ch_f = co.changes;
-                conv_t = co.converged;
-                to_residual = co.tangential.residual;
-            }
+                self.tangential_gauss_seidel(problem, nnz, out)
+            };
+            passes.add_tangential(&co);
             let Some(cp) = self.coupling.as_ref() else {
                 break;
             };
-            // change of this outer iteration
-            let psum: f64 = out.pressure.iter().sum::<f64>().max(f64::MIN_POSITIVE);
-            let dp = out
-                .pressure
-                .iter()
-                .zip(&cp.p_old)
-                .map(|(a, b)| (a - b).abs())
-                .sum::<f64>()
-                / psum;
-            let pmax = out.pressure.iter().cloned().fold(0.0, f64::max);
-            let tscale = (problem.friction.static_coef * pmax).max(f64::MIN_POSITIVE);
-            let mut dt: f64 = 0.0;
-            for k in 0..n {
-                dt = dt
-                    .max((out.traction_x[k] - cp.tx_old[k]).abs())
-                    .max((out.traction_y[k] - cp.ty_old[k]).abs());
-            }
-            dt /= tscale;
-            res_c = dp.max(dt);
+            let (dp, dt) = cp.change(out, problem.friction.static_coef);
+            passes.residual_coupling = dp.max(dt);
             if dp < self.settings.tol_normal && dt < self.settings.tol_tangential {
-                conv_c = true;
+                passes.converged_coupling = true;
                 break;
             }
         }
-        out.iterations_normal = it_n;
-        out.residual_normal = no_residual;
-        out.iterations_tangential = it_t;
-        out.residual_tangential = to_residual;
-        out.iterations_coupling = outer;
-        out.residual_coupling = res_c;
-        out.iterations_friction = it_f;
-        out.changes_friction = ch_f;
-        out.converged = conv_n && conv_t && conv_c;
+        passes.record(out);
+        Ok(())
+    }
 
-        // ---- slip, displacements, totals ----
+    /// The normal problem (the paper's Eq. 22, Kalker 1990 Ch. 5): the pressure p3 >= 0 (Pa)
+    /// with deformed distance `e = h + A33 p3 - q >= 0` and `p3 e = 0` under the prescribed
+    /// load (N) or approach q (m). For dissimilar materials h is the gap seen through the
+    /// present tractions (`h + A31 px + A32 py`, [`CouplingOps::start_pass`]). Fills the
+    /// pressure, the approach, the normal displacement difference (m) and the deformed
+    /// distance (m), refuses a contact at the edge of the grid (`Settings::check_edges`) and
+    /// sets the rows of the contact area.
+    fn normal_problem(
+        &mut self,
+        problem: &ContactProblem,
+        out: &mut ContactSolution,
+    ) -> Result<NormalOutcome, ContactError> {
+        let g = self.grid;
+        let n = g.len();
+        let area = g.dx * g.dy;
+        let h = problem.gap;
+        let gap: &[f64] = match &self.coupling {
+            Some(cp) => &cp.gap,
+            None => h,
+        };
+        let no = self.normal.solve(
+            gap,
+            area,
+            problem.normal,
+            &self.settings,
+            &mut out.pressure,
+            &mut out.displacement_n,
+        );
+        out.approach = no.approach;
+        for k in 0..n {
+            out.deformed_distance[k] = gap[k] + out.displacement_n[k] - no.approach;
+            // the normal displacement difference includes A31 px + A32 py
+            out.displacement_n[k] += gap[k] - h[k];
+        }
+        if self.settings.check_edges {
+            self.check_edges(&out.pressure)?;
+        }
+        self.spans.update(&out.pressure, g.nx);
+        Ok(no)
+    }
+
+    /// The start of the tangential problem `S = base + C p_t` (m): tractions outside the
+    /// contact set to 0 and, for dissimilar materials, `base` = the slip independent of the
+    /// present unknowns plus the present pressure's tangential displacement `A_t3(0) p3` (for
+    /// steady rolling `(A_t3(0) - A_t3(dx)) p3`, like the tangential part). Returns the number
+    /// of contact elements.
+    fn tangential_start(&mut self, motion: Motion, out: &mut ContactSolution) -> usize {
+        let n = self.grid.len();
+        for k in 0..n {
+            if out.pressure[k] <= 0.0 {
+                out.traction_x[k] = 0.0;
+                out.traction_y[k] = 0.0;
+            }
+        }
+        let nnz = out.pressure.iter().filter(|p| **p > 0.0).count();
+        if let Some(cp) = self.coupling.as_mut() {
+            // the present pressure's tangential displacement: A_t3(0) p_n, for steady
+            // rolling (A_t3(0) - A_t3(dx)) p_n like the tangential part
+            self.base_x.copy_from_slice(&cp.base0_x);
+            self.base_y.copy_from_slice(&cp.base0_y);
+            let ops = match motion {
+                Motion::Steady { .. } => &mut cp.steady,
+                _ => &mut cp.zero,
+            };
+            ops.add(
+                &out.pressure,
+                [&mut self.base_x, &mut self.base_y],
+                &mut self.tmp,
+                1.0,
+                nnz,
+            );
+        }
+        nnz
+    }
+
+    /// Whether the tangential problem goes to the active-set CG of [`tangential_cg`]: the CG
+    /// path, a transient step or a shift (the symmetric matrix A(0); steady rolling's is not
+    /// symmetric), and f' = f. f' < f (hysteresis) keeps the line solver: the partition it
+    /// settles on depends on the inner solver's path (both satisfy Coulomb's law), and the
+    /// transient must settle on the steady one
+    /// (kinetic_friction_transient_converges_to_steady).
+    fn uses_cg_tangential(&self, problem: &ContactProblem) -> bool {
+        self.pair0.is_some()
+            && !matches!(problem.motion, Motion::Steady { .. })
+            && problem.friction.kinetic_coef == problem.friction.static_coef
+    }
+
+    /// The tangential problem of a transient step or a shift by the active-set Newton-CG on
+    /// FFT products ([`tangential_cg::solve_tangential_cg`]) inside the outer loop on the
+    /// stick/slip partition ([`tangential::solve_coulomb_with`]): tractions (Pa) with
+    /// `|p_t| <= f p3` (Eq. 23) and the slip `S = base + A(0) p_t` (m) zero in stick.
+    fn tangential_cg(
+        &mut self,
+        problem: &ContactProblem,
+        out: &mut ContactSolution,
+    ) -> CoulombOutcome {
+        let op = self.pair0.as_mut().expect("CG path");
+        let (bx, by, cg) = (&self.base_x, &self.base_y, &mut self.cg);
+        let (px, py, sx, sy) = (
+            &mut out.traction_x,
+            &mut out.traction_y,
+            &mut out.shift_x,
+            &mut out.shift_y,
+        );
+        let (tol, max_it) = (
+            self.settings.tol_tangential,
+            self.settings.max_iter_tangential,
+        );
+        let mu_s = problem.friction.static_coef;
+        solve_coulomb_with(
+            &out.pressure,
+            mu_s,
+            problem.friction.kinetic_coef,
+            &mut self.bound,
+            &mut self.designation,
+            &mut out.state,
+            self.settings.max_iter_friction,
+            |bound, state| {
+                solve_tangential_cg(
+                    op,
+                    &out.pressure,
+                    bound,
+                    mu_s,
+                    bx,
+                    by,
+                    px,
+                    py,
+                    sx,
+                    sy,
+                    state,
+                    cg,
+                    tol,
+                    max_it,
+                )
+            },
+        )
+    }
+
+    /// The tangential problem by line Gauss–Seidel ([`tangential::solve_coulomb`], static f
+    /// and kinetic f' with hysteresis): the slip `S = base + C p_t` (m) with C = A(0) for a
+    /// transient step or a shift, and `C = A(0) - A(dx)` for steady rolling (Kalker's
+    /// discretisation of `w - du/dx`); tractions (Pa) on the bound in slip, S = 0 in stick
+    /// (Eq. 23). `nnz`: the number of contact elements.
+    fn tangential_gauss_seidel(
+        &mut self,
+        problem: &ContactProblem,
+        nnz: usize,
+        out: &mut ContactSolution,
+    ) -> CoulombOutcome {
+        out.shift_x.copy_from_slice(&self.base_x);
+        out.shift_y.copy_from_slice(&self.base_y);
+        self.t0.add_apply(
+            [&out.traction_x, &out.traction_y],
+            [&mut out.shift_x, &mut out.shift_y],
+            &mut self.tmp,
+            1.0,
+            nnz,
+        );
+        if let Motion::Steady { .. } = problem.motion {
+            // steady rolling: C = A(0) - A(dx), Kalker's discretisation of w - du/dx
+            self.tdx.add_apply(
+                [&out.traction_x, &out.traction_y],
+                [&mut out.shift_x, &mut out.shift_y],
+                &mut self.tmp,
+                -1.0,
+                nnz,
+            );
+        }
+        let kernels = slip_kernels(problem.motion, &self.steady_k, &self.t0.k);
+        self.lw.omega = match problem.motion {
+            Motion::Steady { .. } => 1.0,
+            _ => self.settings.relaxation,
+        };
+        solve_coulomb(
+            kernels,
+            &out.pressure,
+            problem.friction.static_coef,
+            problem.friction.kinetic_coef,
+            &mut self.bound,
+            &mut self.designation,
+            &mut out.traction_x,
+            &mut out.traction_y,
+            &mut out.shift_x,
+            &mut out.shift_y,
+            &mut out.state,
+            &self.spans,
+            &mut self.lw,
+            self.settings.tol_tangential,
+            self.settings.max_iter_tangential,
+            self.settings.max_iter_friction,
+        )
+    }
+
+    /// The slip of the solution and its frictional work. Slip: `S / step` (-; the shift S in
+    /// m for a shift), exactly 0 in stick. Frictional work density (the paper's Eqs. 25-26)
+    /// over the step (J/m^2; steady rolling: J/m^2 per metre rolled): the work of the traction
+    /// along the slip S, by the trapezoidal rule in time, |S . (p + p')/2|, with p' the
+    /// traction the same particle carried at the previous step (at x + step). Eq. 26's |S . p|
+    /// is the one-sided rule; the trapezoidal one closes the discrete energy balance (patch
+    /// integral = creep forces x creepages) up to round-off, see docs/model.md.
+    fn slip_and_work(
+        &self,
+        problem: &ContactProblem,
+        previous: Option<&ContactSolution>,
+        step: f64,
+        out: &mut ContactSolution,
+    ) {
+        let g = self.grid;
         let slip_div = if step > 0.0 { 1.0 / step } else { 1.0 };
         let work_mult = match problem.motion {
             Motion::Steady { .. } => 1.0 / g.dx, // per metre rolled
             _ => 1.0,
         };
-        // Frictional work density (Eqs. 25-26) over the step: the work of the traction along
-        // the slip S, by the trapezoidal rule in time, |S . (p + p')/2|, with p' the traction
-        // the same particle carried at the previous step (at x + step). Eq. 26's |S . p| is the
-        // one-sided rule; the trapezoidal one closes the discrete energy balance (patch
-        // integral = creep forces x creepages) up to round-off, see docs/model.md.
         let frac = match problem.motion {
             Motion::Shift { .. } => 0.0,
             _ => step / g.dx,
@@ -1326,26 +1557,7 @@ impl ContactSolver {
                 if out.pressure[k] <= 0.0 && (pp[0] != 0.0 || pp[1] != 0.0) {
                     // a particle that left the contact in this step (behind the trailing edge):
                     // its traction fell from p' to 0 while it slipped by S; S from the kernels
-                    let kern = match problem.motion {
-                        Motion::Steady { .. } => &self.steady_k,
-                        _ => &self.t0.k,
-                    };
-                    let (mut sxv, mut syv) = (self.base_x[k], self.base_y[k]);
-                    for js in 0..g.ny {
-                        for is in self.spans.lo[js]..=self.spans.hi[js].min(g.nx - 1) {
-                            if self.spans.lo[js] > self.spans.hi[js] {
-                                break;
-                            }
-                            let e = js * g.nx + is;
-                            let (tx, ty) = (out.traction_x[e], out.traction_y[e]);
-                            if tx == 0.0 && ty == 0.0 {
-                                continue;
-                            }
-                            let c12 = kern.c12.at(i, j, is, js);
-                            sxv += kern.c11.at(i, j, is, js) * tx + c12 * ty;
-                            syv += c12 * tx + kern.c22.at(i, j, is, js) * ty;
-                        }
-                    }
+                    let (sxv, syv) = self.leaving_shift(problem.motion, i, j, out);
                     out.shift_x[k] = sxv;
                     out.shift_y[k] = syv;
                     out.slip_x[k] = sxv * slip_div;
@@ -1357,37 +1569,70 @@ impl ContactSolver {
                     * work_mult;
             }
         }
-        if self.settings.displacements {
-            let nnz = out.pressure.iter().filter(|p| **p > 0.0).count();
-            out.displacement_x.iter_mut().for_each(|v| *v = 0.0);
-            out.displacement_y.iter_mut().for_each(|v| *v = 0.0);
-            self.t0.add_apply(
-                &out.traction_x,
-                &out.traction_y,
-                &mut out.displacement_x,
-                &mut out.displacement_y,
+    }
+
+    /// The shift S = base + C p_t (m) of element (i, j) outside the contact area, from the
+    /// kernels and the present tractions on the rows of the contact area (C as in the
+    /// tangential problem): the slip of a particle that left the contact in this step.
+    fn leaving_shift(
+        &self,
+        motion: Motion,
+        i: usize,
+        j: usize,
+        out: &ContactSolution,
+    ) -> (f64, f64) {
+        let g = self.grid;
+        let k = j * g.nx + i;
+        let kern = slip_kernels(motion, &self.steady_k, &self.t0.k);
+        let (mut sxv, mut syv) = (self.base_x[k], self.base_y[k]);
+        for js in 0..g.ny {
+            for is in self.spans.lo[js]..=self.spans.hi[js].min(g.nx - 1) {
+                if self.spans.lo[js] > self.spans.hi[js] {
+                    break;
+                }
+                let e = js * g.nx + is;
+                let (tx, ty) = (out.traction_x[e], out.traction_y[e]);
+                if tx == 0.0 && ty == 0.0 {
+                    continue;
+                }
+                let c12 = kern.c12.at(i, j, is, js);
+                sxv += kern.c11.at(i, j, is, js) * tx + c12 * ty;
+                syv += c12 * tx + kern.c22.at(i, j, is, js) * ty;
+            }
+        }
+        (sxv, syv)
+    }
+
+    /// The tangential displacement differences of the solution (m): `(u_x, u_y) = A(0) p_t`,
+    /// plus `A_t3(0) p3` for dissimilar materials (`Settings::displacements`).
+    fn tangential_displacements(&mut self, out: &mut ContactSolution) {
+        let nnz = out.pressure.iter().filter(|p| **p > 0.0).count();
+        out.displacement_x.iter_mut().for_each(|v| *v = 0.0);
+        out.displacement_y.iter_mut().for_each(|v| *v = 0.0);
+        self.t0.add_apply(
+            [&out.traction_x, &out.traction_y],
+            [&mut out.displacement_x, &mut out.displacement_y],
+            &mut self.tmp,
+            1.0,
+            nnz,
+        );
+        if let Some(cp) = self.coupling.as_mut() {
+            cp.zero.add(
+                &out.pressure,
+                [&mut out.displacement_x, &mut out.displacement_y],
                 &mut self.tmp,
                 1.0,
                 nnz,
             );
-            if let Some(cp) = self.coupling.as_mut() {
-                CouplingOps::add_tangential(
-                    &mut cp.o13,
-                    &mut cp.o23,
-                    &out.pressure,
-                    &mut out.displacement_x,
-                    &mut out.displacement_y,
-                    &mut self.tmp,
-                    1.0,
-                    nnz,
-                );
-            }
         }
-        out.motion = Some(problem.motion);
-        self.totals(out);
+    }
+
+    /// CG path: keeps the last two transient solutions (pressure and tractions, Pa) for the
+    /// extrapolated warm start; any other motion ends the chain.
+    fn record_history(&mut self, motion: Motion, chained: bool, out: &ContactSolution) {
         if self.pair0.is_some() {
             let hs = &mut self.history;
-            if matches!(problem.motion, Motion::Transient { .. }) {
+            if matches!(motion, Motion::Transient { .. }) {
                 if chained {
                     std::mem::swap(&mut hs.last, &mut hs.before);
                 }
@@ -1401,7 +1646,6 @@ impl ContactSolver {
                 hs.have_before = false;
             }
         }
-        Ok(())
     }
 
     /// CG path, transient step: `base -= A(rolling_step) p'` (the previous tractions `tx, ty`
@@ -1619,30 +1863,14 @@ impl ContactSolver {
             (Some((a, b)), NormalCondition::Load(nl)) => (a, b, nl),
             _ => {
                 // the ellipse of the same extent as the contact of the exact normal solution
-                let no = match self.pcg.as_mut() {
-                    Some(pcg) => pcg.solve(
-                        pb.gap,
-                        g.dx * g.dy,
-                        pb.normal,
-                        &mut out.pressure,
-                        &mut out.displacement_n,
-                        self.settings.tol_normal,
-                        self.settings.max_iter_normal,
-                        self.settings.displacements,
-                    ),
-                    None => solve_normal(
-                        &mut self.op33,
-                        pb.gap,
-                        g.dx * g.dy,
-                        pb.normal,
-                        &mut out.pressure,
-                        &mut out.displacement_n,
-                        &mut self.ws,
-                        self.settings.tol_normal,
-                        self.settings.max_iter_normal,
-                        false,
-                    ),
-                };
+                let no = self.normal.solve(
+                    pb.gap,
+                    g.dx * g.dy,
+                    pb.normal,
+                    &self.settings,
+                    &mut out.pressure,
+                    &mut out.displacement_n,
+                );
                 let (mut xmin, mut xmax, mut ymin, mut ymax) =
                     (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
                 for j in 0..g.ny {
