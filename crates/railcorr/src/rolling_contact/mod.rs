@@ -23,7 +23,10 @@ use influence::{Component, InfluenceOperator, Kernel, PairOperator, RowSpans};
 pub use normal::NormalCondition;
 use normal::{solve_normal, NormalOutcome, NormalPcg, NormalWorkspace};
 use std::fmt;
-use tangential::{solve_coulomb, solve_coulomb_with, CoulombOutcome, Spans, TangentialKernels};
+use tangential::{
+    solve_coulomb, solve_coulomb_with, Bounds, Coulomb, CoulombOutcome, LineSolver, Spans, Stop,
+    TangentialKernels, Tractions,
+};
 use tangential_cg::{solve_tangential_cg, CgWorkspace, TangentialOperator};
 
 /// Bad input or a contact that cannot be solved; the message names the argument, the value,
@@ -1409,42 +1412,35 @@ impl ContactSolver {
     ) -> CoulombOutcome {
         let op = self.pair0.as_mut().expect("CG path");
         let (bx, by, cg) = (&self.base_x, &self.base_y, &mut self.cg);
-        let (px, py, sx, sy) = (
-            &mut out.traction_x,
-            &mut out.traction_y,
-            &mut out.shift_x,
-            &mut out.shift_y,
-        );
-        let (tol, max_it) = (
-            self.settings.tol_tangential,
-            self.settings.max_iter_tangential,
-        );
+        let mut t = Tractions {
+            px: &mut out.traction_x,
+            py: &mut out.traction_y,
+            sx: &mut out.shift_x,
+            sy: &mut out.shift_y,
+        };
+        let stop = Stop {
+            tol: self.settings.tol_tangential,
+            max_iter: self.settings.max_iter_tangential,
+        };
         let mu_s = problem.friction.static_coef;
+        let law = Coulomb {
+            pn: &out.pressure,
+            mu_static: mu_s,
+            mu_kinetic: problem.friction.kinetic_coef,
+            max_outer: self.settings.max_iter_friction,
+        };
         solve_coulomb_with(
-            &out.pressure,
-            mu_s,
-            problem.friction.kinetic_coef,
+            &law,
             &mut self.bound,
             &mut self.designation,
             &mut out.state,
-            self.settings.max_iter_friction,
             |bound, state| {
-                solve_tangential_cg(
-                    op,
-                    &out.pressure,
+                let b = Bounds {
+                    pn: &out.pressure,
                     bound,
-                    mu_s,
-                    bx,
-                    by,
-                    px,
-                    py,
-                    sx,
-                    sy,
-                    state,
-                    cg,
-                    tol,
-                    max_it,
-                )
+                    mu_scale: mu_s,
+                };
+                solve_tangential_cg(op, &b, [bx, by], &mut t, state, cg, stop)
             },
         )
     }
@@ -1484,23 +1480,35 @@ impl ContactSolver {
             Motion::Steady { .. } => 1.0,
             _ => self.settings.relaxation,
         };
+        let line = LineSolver {
+            k: kernels,
+            spans: &self.spans,
+            lw: &mut self.lw,
+        };
+        let law = Coulomb {
+            pn: &out.pressure,
+            mu_static: problem.friction.static_coef,
+            mu_kinetic: problem.friction.kinetic_coef,
+            max_outer: self.settings.max_iter_friction,
+        };
+        let t = Tractions {
+            px: &mut out.traction_x,
+            py: &mut out.traction_y,
+            sx: &mut out.shift_x,
+            sy: &mut out.shift_y,
+        };
+        let stop = Stop {
+            tol: self.settings.tol_tangential,
+            max_iter: self.settings.max_iter_tangential,
+        };
         solve_coulomb(
-            kernels,
-            &out.pressure,
-            problem.friction.static_coef,
-            problem.friction.kinetic_coef,
+            line,
+            &law,
             &mut self.bound,
             &mut self.designation,
-            &mut out.traction_x,
-            &mut out.traction_y,
-            &mut out.shift_x,
-            &mut out.shift_y,
+            t,
             &mut out.state,
-            &self.spans,
-            &mut self.lw,
-            self.settings.tol_tangential,
-            self.settings.max_iter_tangential,
-            self.settings.max_iter_friction,
+            stop,
         )
     }
 

@@ -28,6 +28,50 @@ pub struct TangentialOutcome {
     pub converged: bool,
 }
 
+/// The unknowns of the tangential problem on the grid ((ny, nx) row-major): the tractions
+/// `px, py` (Pa) and the slip (shift per step) `sx, sy` (m).
+pub struct Tractions<'a> {
+    pub px: &'a mut [f64],
+    pub py: &'a mut [f64],
+    pub sx: &'a mut [f64],
+    pub sy: &'a mut [f64],
+}
+
+/// The bounds of the problem with fixed bounds: the pressure `pn` (Pa), the traction bound g
+/// of each element (Pa), and the friction coefficient `mu_scale` of the convergence scale
+/// `mu_scale max pn` (-).
+#[derive(Clone, Copy)]
+pub struct Bounds<'a> {
+    pub pn: &'a [f64],
+    pub bound: &'a [f64],
+    pub mu_scale: f64,
+}
+
+/// The stop of an iteration: tolerance (-, relative to `mu_scale max pn`) and limit.
+#[derive(Debug, Clone, Copy)]
+pub struct Stop {
+    pub tol: f64,
+    pub max_iter: usize,
+}
+
+/// Coulomb's law of the outer loop on the stick/slip partition: the pressure `pn` (Pa), the
+/// static f and kinetic f' coefficients (-) and the limit of the outer iterations.
+#[derive(Clone, Copy)]
+pub struct Coulomb<'a> {
+    pub pn: &'a [f64],
+    pub mu_static: f64,
+    pub mu_kinetic: f64,
+    pub max_outer: usize,
+}
+
+/// The line solver's matrix and work arrays: the kernels of C, the rows of the contact
+/// area and the work arrays of a row.
+pub struct LineSolver<'a> {
+    pub k: &'a TangentialKernels,
+    pub spans: &'a Spans,
+    pub lw: &'a mut LineWorkspace,
+}
+
 /// Per-row span of contact elements (inclusive bounds; empty when lo > hi).
 pub struct Spans {
     pub lo: Vec<usize>,
@@ -209,27 +253,26 @@ fn solve_factored(k: usize, lu: &[f64], piv: &[usize], rhs: &mut [f64]) {
 /// steps; by line it converges (spectral radius about 0.3 on a circular 21 x 21 contact,
 /// see docs/model.md).
 ///
-/// `sx, sy` (in) must hold `base + C p` for the initial `px, py`; on return they hold the slip
-/// (shift) of the solution. `pn` is the pressure (Pa); `bound` the traction bound g of each
-/// element (Pa), held fixed here (see [`solve_coulomb`] for the static/kinetic choice);
-/// `mu_scale` the friction coefficient of the convergence scale `mu_scale max p` (-); `state`
-/// receives the element states (its incoming values are used as the first guess).
-#[allow(clippy::too_many_arguments)]
+/// `t.sx, t.sy` (in) must hold `base + C p` for the initial `t.px, t.py`; on return they hold
+/// the slip (shift) of the solution. `b.pn` is the pressure (Pa); `b.bound` the traction bound
+/// g of each element (Pa), held fixed here (see [`solve_coulomb`] for the static/kinetic
+/// choice); `b.mu_scale` the friction coefficient of the convergence scale `mu_scale max p`
+/// (-); `state` receives the element states (its incoming values are used as the first guess).
 pub fn solve_tangential(
-    k: &TangentialKernels,
-    pn: &[f64],
-    bound: &[f64],
-    mu_scale: f64,
-    px: &mut [f64],
-    py: &mut [f64],
-    sx: &mut [f64],
-    sy: &mut [f64],
+    line: &mut LineSolver,
+    b: &Bounds,
+    t: &mut Tractions,
     state: &mut [u8],
-    spans: &Spans,
-    lw: &mut LineWorkspace,
-    tol: f64,
-    max_iter: usize,
+    stop: Stop,
 ) -> TangentialOutcome {
+    let (k, spans, lw) = (line.k, line.spans, &mut *line.lw);
+    let Bounds {
+        pn,
+        bound,
+        mu_scale,
+    } = *b;
+    let (px, py, sx, sy) = (&mut *t.px, &mut *t.py, &mut *t.sx, &mut *t.sy);
+    let Stop { tol, max_iter } = stop;
     let (nx, ny) = (k.c11.nx, k.c11.ny);
     let pmax = pn.iter().cloned().fold(0.0, f64::max);
     let scale = mu_scale * pmax;
@@ -482,55 +525,41 @@ pub struct CoulombOutcome {
 /// below `f' p3`. A new contact element (incoming state OUTSIDE) starts in stick.
 /// `bound` and `designation` are work arrays of the grid size. With f' = f the bound does not
 /// depend on the state and one pass of [`solve_tangential`] is made (identical results).
-#[allow(clippy::too_many_arguments)]
 pub fn solve_coulomb(
-    k: &TangentialKernels,
-    pn: &[f64],
-    mu_static: f64,
-    mu_kinetic: f64,
+    mut line: LineSolver,
+    law: &Coulomb,
     bound: &mut [f64],
     designation: &mut [u8],
-    px: &mut [f64],
-    py: &mut [f64],
-    sx: &mut [f64],
-    sy: &mut [f64],
+    mut t: Tractions,
     state: &mut [u8],
-    spans: &Spans,
-    lw: &mut LineWorkspace,
-    tol: f64,
-    max_iter: usize,
-    max_outer: usize,
+    stop: Stop,
 ) -> CoulombOutcome {
-    solve_coulomb_with(
-        pn,
-        mu_static,
-        mu_kinetic,
-        bound,
-        designation,
-        state,
-        max_outer,
-        |bound, state| {
-            solve_tangential(
-                k, pn, bound, mu_static, px, py, sx, sy, state, spans, lw, tol, max_iter,
-            )
-        },
-    )
+    solve_coulomb_with(law, bound, designation, state, |bound, state| {
+        let b = Bounds {
+            pn: law.pn,
+            bound,
+            mu_scale: law.mu_static,
+        };
+        solve_tangential(&mut line, &b, &mut t, state, stop)
+    })
 }
 
 /// The outer loop of [`solve_coulomb`] with any inner solver of the problem with fixed bounds
 /// (`inner(bound, state)`; the Gauss–Seidel line solver or the CG solver of
 /// [`super::tangential_cg`]).
-#[allow(clippy::too_many_arguments)]
 pub fn solve_coulomb_with(
-    pn: &[f64],
-    mu_static: f64,
-    mu_kinetic: f64,
+    law: &Coulomb,
     bound: &mut [f64],
     designation: &mut [u8],
     state: &mut [u8],
-    max_outer: usize,
     mut inner: impl FnMut(&[f64], &mut [u8]) -> TangentialOutcome,
 ) -> CoulombOutcome {
+    let Coulomb {
+        pn,
+        mu_static,
+        mu_kinetic,
+        max_outer,
+    } = *law;
     let n = pn.len();
     let hysteresis = mu_kinetic < mu_static;
     let max_outer = if hysteresis { max_outer.max(1) } else { 1 };

@@ -23,7 +23,7 @@
 //! not a copy of CONTACT's (whose TangCG source we did not follow).
 
 use super::influence::{apply_pair_spans, approximate_inverse, Kernel, RowSpans, WindowedPair};
-use super::tangential::{TangentialOutcome, OUTSIDE, SLIP, STICK};
+use super::tangential::{Bounds, Stop, TangentialOutcome, Tractions, OUTSIDE, SLIP, STICK};
 
 /// The products of the CG solver: `A(0)` and its FFT-based approximate inverse `M`
 /// ([`approximate_inverse`], Vollebregt 2014, here of the 2 x 2 symbol), each restricted to the
@@ -142,20 +142,27 @@ impl CgWorkspace {
     }
 }
 
-/// Applies the tangent-space operator `M v = P A v + mu v` (slip: along t only).
-#[allow(clippy::too_many_arguments)]
-fn apply_m(
-    op: &mut TangentialOperator,
-    active: &[usize],
-    state: &[u8],
-    tx: &[f64],
-    ty: &[f64],
-    mu: &[f64],
-    vx: &[f64],
-    vy: &[f64],
-    outx: &mut [f64],
-    outy: &mut [f64],
-) {
+/// The tangent space of one Newton step: the contact elements, their states, the tangent
+/// (tx, ty) of the circle of each slip element (-) and its multiplier mu (m/Pa).
+struct Tangent<'a> {
+    active: &'a [usize],
+    state: &'a [u8],
+    tx: &'a [f64],
+    ty: &'a [f64],
+    mu: &'a [f64],
+}
+
+/// Applies the tangent-space operator `M v = P A v + mu v` (slip: along t only), `v = [vx,
+/// vy]`, `out = [outx, outy]`.
+fn apply_m(op: &mut TangentialOperator, tan: &Tangent, v: [&[f64]; 2], out: [&mut [f64]; 2]) {
+    let Tangent {
+        active,
+        state,
+        tx,
+        ty,
+        mu,
+    } = *tan;
+    let ([vx, vy], [outx, outy]) = (v, out);
     op.apply(vx, vy, outx, outy);
     // outside the contact area `out` is not read (v is zero there: see solve_tangential_cg)
     for &e in active {
@@ -171,22 +178,23 @@ fn apply_m(
 /// FFT-based one of the 2 x 2 symbol), P the projection of the slip elements onto their
 /// circle's tangent, S = 1 on stick elements and `sqrt(a_t / (a_t + mu))` on slip elements
 /// (`a_t` the tangential diagonal of A: the scaling accounts for the curvature term mu that M
-/// does not see). Symmetric, and positive definite on the tangent space.
-#[allow(clippy::too_many_arguments)]
+/// does not see). Symmetric, and positive definite on the tangent space. `r = [rx, ry]`,
+/// `z = [zx, zy]`, `w = [wx, wy]` (scratch).
 fn precondition(
     op: &mut TangentialOperator,
-    active: &[usize],
-    state: &[u8],
-    tx: &[f64],
-    ty: &[f64],
-    mu: &[f64],
-    rx: &[f64],
-    ry: &[f64],
-    zx: &mut [f64],
-    zy: &mut [f64],
-    wx: &mut [f64],
-    wy: &mut [f64],
+    tan: &Tangent,
+    r: [&[f64]; 2],
+    z: [&mut [f64]; 2],
+    w: [&mut [f64]; 2],
 ) {
+    let Tangent {
+        active,
+        state,
+        tx,
+        ty,
+        mu,
+    } = *tan;
+    let ([rx, ry], [zx, zy], [wx, wy]) = (r, z, w);
     let d = op.d;
     let scale = |e: usize| {
         let at = d[0] * tx[e] * tx[e] + d[1] * ty[e] * ty[e];
@@ -214,27 +222,27 @@ fn precondition(
     }
 }
 
-/// Solves the tangential problem with fixed bounds `bound` (Pa). `bx, by` (m) is the part of
-/// the slip independent of the present tractions; on return `sx, sy` hold the slip
-/// `b + A p` of the solution. `d` is the diagonal (A11(0), A22(0)) (m/Pa); other arguments as
-/// [`super::tangential::solve_tangential`].
-#[allow(clippy::too_many_arguments)]
+/// Solves the tangential problem with fixed bounds `b.bound` (Pa). `base = [bx, by]` (m) is
+/// the part of the slip independent of the present tractions; on return `t.sx, t.sy` hold the
+/// slip `b + A p` of the solution. `d` is the diagonal (A11(0), A22(0)) (m/Pa); other
+/// arguments as [`super::tangential::solve_tangential`].
 pub fn solve_tangential_cg(
     op: &mut TangentialOperator,
-    pn: &[f64],
-    bound: &[f64],
-    mu_scale: f64,
-    bx: &[f64],
-    by: &[f64],
-    px: &mut [f64],
-    py: &mut [f64],
-    sx: &mut [f64],
-    sy: &mut [f64],
+    b: &Bounds,
+    base: [&[f64]; 2],
+    t: &mut Tractions,
     state: &mut [u8],
     ws: &mut CgWorkspace,
-    tol: f64,
-    max_iter: usize,
+    stop: Stop,
 ) -> TangentialOutcome {
+    let Bounds {
+        pn,
+        bound,
+        mu_scale,
+    } = *b;
+    let [bx, by] = base;
+    let (px, py, sx, sy) = (&mut *t.px, &mut *t.py, &mut *t.sx, &mut *t.sy);
+    let Stop { tol, max_iter } = stop;
     let n = pn.len();
     let d = op.d;
     op.set_area(pn);
@@ -365,7 +373,14 @@ pub fn solve_tangential_cg(
             }
             rr0 += rx[e] * rx[e] + ry[e] * ry[e];
         }
-        precondition(op, active, state, tx, ty, mu, rx, ry, zx, zy, wx, wy);
+        let tan = Tangent {
+            active,
+            state,
+            tx,
+            ty,
+            mu,
+        };
+        precondition(op, &tan, [rx, ry], [zx, zy], [wx, wy]);
         products += 1;
         for &e in active {
             rz += rx[e] * zx[e] + ry[e] * zy[e];
@@ -379,7 +394,7 @@ pub fn solve_tangential_cg(
         let mut inner = 0usize;
         while rr > target && products < max_iter && inner < 200 {
             inner += 1;
-            apply_m(op, active, state, tx, ty, mu, dx, dy, qx, qy);
+            apply_m(op, &tan, [dx, dy], [qx, qy]);
             products += 1;
             let dq: f64 = active.iter().map(|&e| dx[e] * qx[e] + dy[e] * qy[e]).sum();
             if dq <= 0.0 {
@@ -397,7 +412,7 @@ pub fn solve_tangential_cg(
             if rr_new <= target {
                 break;
             }
-            precondition(op, active, state, tx, ty, mu, rx, ry, zx, zy, wx, wy);
+            precondition(op, &tan, [rx, ry], [zx, zy], [wx, wy]);
             products += 1;
             for &e in active {
                 rz_new += rx[e] * zx[e] + ry[e] * zy[e];
