@@ -26,7 +26,6 @@ pub struct FastsimInput<'a> {
 }
 
 /// Fills pressure, tractions, slip (relative slip velocity, -) and state.
-#[allow(clippy::too_many_arguments)]
 pub fn fastsim(
     inp: &FastsimInput,
     pn: &mut [f64],

@@ -25,6 +25,7 @@
 //! An extra offset `shift_x` along x gives the coefficients needed for the previous step's
 //! displacements at the particles' previous positions (transient rolling, Kalker 1990 §5.3).
 
+use super::{Grid, Material};
 use num_complex::Complex64;
 use rustfft::{Fft, FftPlanner};
 use std::f64::consts::PI;
@@ -92,20 +93,12 @@ pub struct Kernel {
 }
 
 impl Kernel {
-    /// The coefficients of `comp` for element size (dx, dy) m, shear modulus `g` Pa, Poisson
-    /// ratio `nu`, coupling `k` (-), with an extra target offset `shift_x` m along x.
-    #[allow(clippy::too_many_arguments)]
-    pub fn new(
-        comp: Component,
-        nx: usize,
-        ny: usize,
-        dx: f64,
-        dy: f64,
-        g: f64,
-        nu: f64,
-        k: f64,
-        shift_x: f64,
-    ) -> Kernel {
+    /// The coefficients of `comp` on the grid's nx x ny elements of size (dx, dy) m (its
+    /// origin is not used), for the material's shear modulus G (Pa), Poisson ratio nu and
+    /// coupling K (-), with an extra target offset `shift_x` m along x.
+    pub fn new(comp: Component, grid: &Grid, material: &Material, shift_x: f64) -> Kernel {
+        let (nx, ny, dx, dy) = (grid.nx, grid.ny, grid.dx, grid.dy);
+        let (g, nu, k) = (material.shear_modulus, material.poisson, material.coupling);
         let kw = 2 * nx - 1;
         let kh = 2 * ny - 1;
         let mut values = vec![0.0; kw * kh];
@@ -843,19 +836,15 @@ pub fn apply_spans(kernel: &Kernel, v: &[f64], out: &mut [f64], src: &RowSpans, 
 }
 
 /// The 2 x 2 tangential product `(ux, uy) = (A11 vx + A12 vy, A12 vx + A22 vy)` restricted
-/// like [`apply_spans`].
-#[allow(clippy::too_many_arguments)]
+/// like [`apply_spans`]; `k = [A11, A12, A22]`, `v = [vx, vy]`, `u = [ux, uy]`.
 pub fn apply_pair_spans(
-    k11: &Kernel,
-    k12: &Kernel,
-    k22: &Kernel,
-    vx: &[f64],
-    vy: &[f64],
-    ux: &mut [f64],
-    uy: &mut [f64],
+    k: [&Kernel; 3],
+    v: [&[f64]; 2],
+    u: [&mut [f64]; 2],
     src: &RowSpans,
     tgt: &RowSpans,
 ) {
+    let ([k11, k12, k22], [vx, vy], [ux, uy]) = (k, v, u);
     let (nx, ny) = (k11.nx, k11.ny);
     for jt in 0..ny {
         let (a, b) = (tgt.lo[jt], tgt.hi[jt]);
@@ -925,7 +914,6 @@ impl PairOperator {
     }
     /// `u = A v` on the targets `tgt` from the sources in `src` (v zero outside them); u is
     /// written on the targets and may be written elsewhere.
-    #[allow(clippy::too_many_arguments)]
     pub fn apply(
         &mut self,
         vx: &[f64],
@@ -947,7 +935,7 @@ impl PairOperator {
         let np = self.fft.set_window(&self.both) as f64;
         if direct <= self.fft_cost_per_point_log * np * np.max(2.0).log2() {
             let k = &self.k;
-            apply_pair_spans(&k[0], &k[1], &k[2], vx, vy, ux, uy, src, tgt);
+            apply_pair_spans([&k[0], &k[1], &k[2]], [vx, vy], [ux, uy], src, tgt);
         } else {
             self.fft.apply(vx, vy, ux, uy);
         }
@@ -1081,11 +1069,29 @@ mod tests {
         // Love 1929): u = 4 ln(1 + sqrt 2) c p (1 - nu^2)/(pi E) per body. With our combined
         // constants, A33(0) = (1-nu)/(pi G) * 4 c ln(1 + sqrt 2).
         let (g, nu, c) = (8e10, 0.28, 1e-3);
-        let k = Kernel::new(Component::A33, 3, 3, c, c, g, nu, 0.0, 0.0);
+        let k = Kernel::new(
+            Component::A33,
+            &Grid::centred(3, 3, c, c),
+            &Material {
+                shear_modulus: g,
+                poisson: nu,
+                coupling: 0.0,
+            },
+            0.0,
+        );
         let expect = (1.0 - nu) / (PI * g) * 4.0 * c * (1.0 + 2f64.sqrt()).ln();
         assert!((k.at(1, 1, 1, 1) / expect - 1.0).abs() < 1e-13);
         // Far field: like a point force (1-nu)/(pi G r) times the area.
-        let k = Kernel::new(Component::A33, 40, 1, c, c, g, nu, 0.0, 0.0);
+        let k = Kernel::new(
+            Component::A33,
+            &Grid::centred(40, 1, c, c),
+            &Material {
+                shear_modulus: g,
+                poisson: nu,
+                coupling: 0.0,
+            },
+            0.0,
+        );
         let r = 39.0 * c;
         let far = (1.0 - nu) / (PI * g * r) * c * c;
         assert!((k.at(39, 0, 0, 0) / far - 1.0).abs() < 1e-3);
@@ -1097,8 +1103,26 @@ mod tests {
         // [(1-nu)/r + nu x^2/r^3], u_y = Q/(pi G) nu x y / r^3.
         let (g, nu, c) = (8e10, 0.3, 1e-3);
         let n = 30;
-        let k11 = Kernel::new(Component::A11, n, n, c, c, g, nu, 0.0, 0.0);
-        let k12 = Kernel::new(Component::A12, n, n, c, c, g, nu, 0.0, 0.0);
+        let k11 = Kernel::new(
+            Component::A11,
+            &Grid::centred(n, n, c, c),
+            &Material {
+                shear_modulus: g,
+                poisson: nu,
+                coupling: 0.0,
+            },
+            0.0,
+        );
+        let k12 = Kernel::new(
+            Component::A12,
+            &Grid::centred(n, n, c, c),
+            &Material {
+                shear_modulus: g,
+                poisson: nu,
+                coupling: 0.0,
+            },
+            0.0,
+        );
         let (x, y) = (20.0 * c, 13.0 * c);
         let r = (x * x + y * y).sqrt();
         let ux = c * c / (PI * g) * ((1.0 - nu) / r + nu * x * x / r.powi(3));
@@ -1120,8 +1144,26 @@ mod tests {
         let k = 0.25 * g * ((1.0 - 2.0 * nu1) / g1 - (1.0 - 2.0 * nu2) / g2);
         let c = 1e-3;
         let n = 30;
-        let k13 = Kernel::new(Component::A13, n, n, c, c, g, 0.3, k, 0.0);
-        let k23 = Kernel::new(Component::A23, n, n, c, c, g, 0.3, k, 0.0);
+        let k13 = Kernel::new(
+            Component::A13,
+            &Grid::centred(n, n, c, c),
+            &Material {
+                shear_modulus: g,
+                poisson: 0.3,
+                coupling: k,
+            },
+            0.0,
+        );
+        let k23 = Kernel::new(
+            Component::A23,
+            &Grid::centred(n, n, c, c),
+            &Material {
+                shear_modulus: g,
+                poisson: 0.3,
+                coupling: k,
+            },
+            0.0,
+        );
         let (x, y) = (20.0 * c, 13.0 * c);
         let r2 = x * x + y * y;
         let per_body = |gi: f64, nui: f64| -(1.0 - 2.0 * nui) / (4.0 * PI * gi) * c * c / r2;
@@ -1139,7 +1181,18 @@ mod tests {
         // even spectra: the real product path)
         for (shift, real) in [(0.4e-3, false), (0.0, true)] {
             let (nx, ny) = (13, 9);
-            let mk = |c| Kernel::new(c, nx, ny, 1e-3, 0.7e-3, 8e10, 0.3, 0.0, shift);
+            let mk = |c| {
+                Kernel::new(
+                    c,
+                    &Grid::centred(nx, ny, 1e-3, 0.7e-3),
+                    &Material {
+                        shear_modulus: 8e10,
+                        poisson: 0.3,
+                        coupling: 0.0,
+                    },
+                    shift,
+                )
+            };
             let (k11, k12, k22) = (mk(Component::A11), mk(Component::A12), mk(Component::A22));
             let vx: Vec<f64> = (0..nx * ny).map(|i| ((i * 37 % 11) as f64) - 5.0).collect();
             let vy: Vec<f64> = (0..nx * ny).map(|i| ((i * 17 % 7) as f64) - 2.0).collect();
@@ -1162,7 +1215,13 @@ mod tests {
             // restricted to all rows: the same
             let mut all = RowSpans::new(ny);
             all.set(nx, |_| true);
-            apply_pair_spans(&k11, &k12, &k22, &vx, &vy, &mut ux, &mut uy, &all, &all);
+            apply_pair_spans(
+                [&k11, &k12, &k22],
+                [&vx, &vy],
+                [&mut ux, &mut uy],
+                &all,
+                &all,
+            );
             for k in 0..n {
                 assert!((a[k] - ux[k]).abs() < 1e-12 * m && (b[k] - uy[k]).abs() < 1e-12 * m);
             }
@@ -1172,7 +1231,16 @@ mod tests {
     #[test]
     fn fft_product_equals_direct_product() {
         let (nx, ny) = (13, 9);
-        let k = Kernel::new(Component::A11, nx, ny, 1e-3, 0.7e-3, 8e10, 0.3, 0.0, 0.4e-3);
+        let k = Kernel::new(
+            Component::A11,
+            &Grid::centred(nx, ny, 1e-3, 0.7e-3),
+            &Material {
+                shear_modulus: 8e10,
+                poisson: 0.3,
+                coupling: 0.0,
+            },
+            0.4e-3,
+        );
         let v: Vec<f64> = (0..nx * ny).map(|i| ((i * 37 % 11) as f64) - 5.0).collect();
         let mut a = vec![0.0; nx * ny];
         let mut b = vec![0.0; nx * ny];

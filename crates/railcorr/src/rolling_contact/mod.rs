@@ -21,7 +21,7 @@ pub mod tangential_cg;
 
 use influence::{Component, InfluenceOperator, Kernel, PairOperator, RowSpans};
 pub use normal::NormalCondition;
-use normal::{solve_normal, NormalOutcome, NormalPcg, NormalWorkspace};
+use normal::{solve_normal, NormalOutcome, NormalPcg, NormalProblem, NormalWorkspace};
 use std::fmt;
 use tangential::{
     solve_coulomb, solve_coulomb_with, Bounds, Coulomb, CoulombOutcome, LineSolver, Spans, Stop,
@@ -489,19 +489,7 @@ impl TangentialOps {
 }
 
 fn tangential_kernels(grid: &Grid, m: &Material, shift: f64) -> TangentialKernels {
-    let mk = |c| {
-        Kernel::new(
-            c,
-            grid.nx,
-            grid.ny,
-            grid.dx,
-            grid.dy,
-            m.shear_modulus,
-            m.poisson,
-            m.coupling,
-            shift,
-        )
-    };
+    let mk = |c| Kernel::new(c, grid, m, shift);
     TangentialKernels {
         c11: mk(Component::A11),
         c12: mk(Component::A12),
@@ -510,17 +498,7 @@ fn tangential_kernels(grid: &Grid, m: &Material, shift: f64) -> TangentialKernel
 }
 
 fn coupling_kernel(grid: &Grid, m: &Material, c: Component, shift: f64) -> Kernel {
-    Kernel::new(
-        c,
-        grid.nx,
-        grid.ny,
-        grid.dx,
-        grid.dy,
-        m.shear_modulus,
-        m.poisson,
-        m.coupling,
-        shift,
-    )
+    Kernel::new(c, grid, m, shift)
 }
 
 /// A13 and A23 of one offset: the tangential displacement difference due to pressure.
@@ -738,29 +716,16 @@ impl NormalSolvers {
         p: &mut [f64],
         u: &mut [f64],
     ) -> NormalOutcome {
+        let pb = NormalProblem {
+            h: gap,
+            area,
+            cond,
+            tol: settings.tol_normal,
+            max_iter: settings.max_iter_normal,
+        };
         match self.pcg.as_mut() {
-            Some(pcg) => pcg.solve(
-                gap,
-                area,
-                cond,
-                p,
-                u,
-                settings.tol_normal,
-                settings.max_iter_normal,
-                settings.displacements,
-            ),
-            None => solve_normal(
-                &mut self.op33,
-                gap,
-                area,
-                cond,
-                p,
-                u,
-                &mut self.ws,
-                settings.tol_normal,
-                settings.max_iter_normal,
-                false,
-            ),
+            Some(pcg) => pcg.solve(&pb, p, u, settings.displacements),
+            None => solve_normal(&mut self.op33, &pb, p, u, &mut self.ws, false),
         }
     }
 }
@@ -912,17 +877,7 @@ impl ContactSolver {
                 settings.fft_cost
             ));
         }
-        let k33 = Kernel::new(
-            Component::A33,
-            grid.nx,
-            grid.ny,
-            grid.dx,
-            grid.dy,
-            material.shear_modulus,
-            material.poisson,
-            material.coupling,
-            0.0,
-        );
+        let k33 = Kernel::new(Component::A33, &grid, &material, 0.0);
         let k0 = tangential_kernels(&grid, &material, 0.0);
         let kdx = tangential_kernels(&grid, &material, grid.dx);
         let steady_k = TangentialKernels {
@@ -950,13 +905,12 @@ impl ContactSolver {
                 pcg: cg_path.then(|| {
                     let big = Kernel::new(
                         Component::A33,
-                        grid.nx + 1,
-                        grid.ny + 1,
-                        grid.dx,
-                        grid.dy,
-                        material.shear_modulus,
-                        material.poisson,
-                        material.coupling,
+                        &Grid {
+                            nx: grid.nx + 1,
+                            ny: grid.ny + 1,
+                            ..grid
+                        },
+                        &material,
                         0.0,
                     );
                     NormalPcg::new(&k33, &big, settings.fft_cost)

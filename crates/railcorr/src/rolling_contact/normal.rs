@@ -46,6 +46,18 @@ pub enum NormalCondition {
     Approach(f64),
 }
 
+/// One normal problem with its stop: the undeformed distance `h` (m), the element area
+/// `area` (m^2), the prescribed load or approach, the tolerance (relative L1 change of the
+/// pressure per iteration, -) and the iteration limit.
+#[derive(Clone, Copy)]
+pub struct NormalProblem<'a> {
+    pub h: &'a [f64],
+    pub area: f64,
+    pub cond: NormalCondition,
+    pub tol: f64,
+    pub max_iter: usize,
+}
+
 /// Outcome of the normal solve.
 #[derive(Debug, Clone, Copy)]
 pub struct NormalOutcome {
@@ -56,24 +68,27 @@ pub struct NormalOutcome {
     pub converged: bool,
 }
 
-/// Solves for `p` (in: the initial guess, >= 0; out: the pressure, Pa) given the gap `h` (m),
-/// element area `area` (m^2); `u` receives the normal displacement difference A33 p (m).
+/// Solves for `p` (in: the initial guess, >= 0; out: the pressure, Pa) given the gap `pb.h`
+/// (m), element area `pb.area` (m^2); `u` receives the normal displacement difference A33 p
+/// (m).
 /// `incremental`: one product per iteration instead of two (issue 9): `u = A p` is carried
 /// as `u - tau A t` plus the direct product of the few elements the projection clamped or
 /// let in, recomputed in full every 8 iterations against the drift of round-off.
-#[allow(clippy::too_many_arguments)]
 pub fn solve_normal(
     op: &mut InfluenceOperator,
-    h: &[f64],
-    area: f64,
-    cond: NormalCondition,
+    pb: &NormalProblem,
     p: &mut [f64],
     u: &mut [f64],
     ws: &mut NormalWorkspace,
-    tol: f64,
-    max_iter: usize,
     incremental: bool,
 ) -> NormalOutcome {
+    let NormalProblem {
+        h,
+        area,
+        cond,
+        tol,
+        max_iter,
+    } = *pb;
     let n = h.len();
     if let Some(out) = initial_guess(h, area, cond, p, u) {
         return out;
@@ -401,18 +416,20 @@ impl NormalPcg {
     /// Solves like [`solve_normal`] (same arguments and outcome); `everywhere`: the
     /// displacement `u` on the whole grid, else on the targets only (the contact area and the
     /// elements below the approach; NaN elsewhere).
-    #[allow(clippy::too_many_arguments)]
     pub fn solve(
         &mut self,
-        h: &[f64],
-        area: f64,
-        cond: NormalCondition,
+        pb: &NormalProblem,
         p: &mut [f64],
         u: &mut [f64],
-        tol: f64,
-        max_iter: usize,
         everywhere: bool,
     ) -> NormalOutcome {
+        let NormalProblem {
+            h,
+            area,
+            cond,
+            tol,
+            max_iter,
+        } = *pb;
         let n = h.len();
         let nx = self.a.nx;
         if let Some(out) = initial_guess(h, area, cond, p, u) {
@@ -692,13 +709,32 @@ fn add_spans_sparse(kernel: &Kernel, v: &[f64], out: &mut [f64], tgt: &RowSpans)
 mod tests {
     use super::*;
     use crate::rolling_contact::influence::Component;
+    use crate::rolling_contact::{Grid, Material};
 
     /// A Hertzian gap h = x^2/(2 R1) + y^2/(2 R2) on an n x n grid (m), with its A33 kernels.
     fn case(n: usize) -> (Vec<f64>, Kernel, Kernel, f64) {
         let d = 0.4e-3;
         let (g, nu) = (78.125e9, 0.28);
-        let k = Kernel::new(Component::A33, n, n, d, d, g, nu, 0.0, 0.0);
-        let kb = Kernel::new(Component::A33, n + 1, n + 1, d, d, g, nu, 0.0, 0.0);
+        let k = Kernel::new(
+            Component::A33,
+            &Grid::centred(n, n, d, d),
+            &Material {
+                shear_modulus: g,
+                poisson: nu,
+                coupling: 0.0,
+            },
+            0.0,
+        );
+        let kb = Kernel::new(
+            Component::A33,
+            &Grid::centred(n + 1, n + 1, d, d),
+            &Material {
+                shear_modulus: g,
+                poisson: nu,
+                coupling: 0.0,
+            },
+            0.0,
+        );
         let mut h = vec![0.0; n * n];
         for j in 0..n {
             for i in 0..n {
@@ -745,13 +781,18 @@ mod tests {
                 let mut op = InfluenceOperator::new(k.clone(), 0);
                 let mut ws = NormalWorkspace::new(nn);
                 let (mut p1, mut u1) = (vec![0.0; nn], vec![0.0; nn]);
-                let o1 = solve_normal(
-                    &mut op, &h, area, cond, &mut p1, &mut u1, &mut ws, 1e-10, 500, false,
-                );
+                let pb = NormalProblem {
+                    h: &h,
+                    area,
+                    cond,
+                    tol: 1e-10,
+                    max_iter: 500,
+                };
+                let o1 = solve_normal(&mut op, &pb, &mut p1, &mut u1, &mut ws, false);
                 for fft in [0.0, f64::INFINITY] {
                     let mut pcg = NormalPcg::new(&k, &kb, fft);
                     let (mut p2, mut u2) = (vec![0.0; nn], vec![0.0; nn]);
-                    let o2 = pcg.solve(&h, area, cond, &mut p2, &mut u2, 1e-10, 500, true);
+                    let o2 = pcg.solve(&pb, &mut p2, &mut u2, true);
                     assert!(o1.converged && o2.converged);
                     let sum: f64 = p1.iter().sum();
                     let diff: f64 = p1.iter().zip(&p2).map(|(a, b)| (a - b).abs()).sum();

@@ -82,7 +82,7 @@ impl TangentialOperator {
         // the direct pair product costs three kernels' multiply-adds per source and target
         if 1.5 * nc * nc <= self.fft_cost {
             let k = if precond { &self.m } else { &self.a };
-            apply_pair_spans(&k[0], &k[1], &k[2], vx, vy, ux, uy, &self.c, &self.c);
+            apply_pair_spans([&k[0], &k[1], &k[2]], [vx, vy], [ux, uy], &self.c, &self.c);
         } else {
             let conv = if precond { &mut self.fm } else { &mut self.fa };
             conv.apply(vx, vy, ux, uy);
