@@ -265,13 +265,12 @@ pub fn solve_tangential(
     state: &mut [u8],
     stop: Stop,
 ) -> TangentialOutcome {
-    let (k, spans, lw) = (line.k, line.spans, &mut *line.lw);
+    let (k, spans) = (line.k, line.spans);
     let Bounds {
         pn,
         bound,
         mu_scale,
     } = *b;
-    let (px, py, sx, sy) = (&mut *t.px, &mut *t.py, &mut *t.sx, &mut *t.sy);
     let Stop { tol, max_iter } = stop;
     let (nx, ny) = (k.c11.nx, k.c11.ny);
     let pmax = pn.iter().cloned().fold(0.0, f64::max);
@@ -315,174 +314,12 @@ pub fn solve_tangential(
         // symmetric sweep order: forward on even, backward on odd iterations
         for jj in jlo..=jhi {
             let j = if it % 2 == 0 { jj } else { jlo + jhi - jj };
-            let (a0, b0) = (spans.lo[j], spans.hi[j]);
-            if a0 > b0 {
+            if spans.lo[j] > spans.hi[j] {
                 continue;
             }
-            // the row's contact elements
-            let mut m = 0;
-            for i in a0..=b0 {
-                if pn[j * nx + i] > 0.0 {
-                    lw.idx[m] = i;
-                    m += 1;
-                }
-            }
-            // row matrices and the slip without the row's own tractions
-            for a in 0..m {
-                for b in 0..m {
-                    lw.m11[a * m + b] = k.c11.at(lw.idx[a], j, lw.idx[b], j);
-                    lw.m22[a * m + b] = k.c22.at(lw.idx[a], j, lw.idx[b], j);
-                }
-            }
-            for a in 0..m {
-                let e = j * nx + lw.idx[a];
-                lw.qx[a] = px[e];
-                lw.qy[a] = py[e];
-                lw.ox[a] = px[e];
-                lw.oy[a] = py[e];
-                lw.st[a] = state[e];
-            }
-            for a in 0..m {
-                let e = j * nx + lw.idx[a];
-                let (mut cx, mut cy) = (0.0, 0.0);
-                for b in 0..m {
-                    cx += lw.m11[a * m + b] * lw.qx[b];
-                    cy += lw.m22[a * m + b] * lw.qy[b];
-                }
-                lw.rx[a] = sx[e] - cx;
-                lw.ry[a] = sy[e] - cy;
-            }
-            // active-set iteration on the row
-            let mut factored = false;
-            for _ in 0..30 {
-                let mut changed = false;
-                // stick elements: S = 0 solved directly with the slip tractions held
-                let mut ns = 0;
-                for a in 0..m {
-                    if lw.st[a] == STICK {
-                        lw.sel[ns] = a;
-                        ns += 1;
-                    }
-                }
-                if ns > 0 {
-                    let LineWorkspace {
-                        m11,
-                        m22,
-                        lu,
-                        piv,
-                        rx,
-                        ry,
-                        qx,
-                        qy,
-                        st,
-                        rhs,
-                        sel,
-                        ..
-                    } = &mut *lw;
-                    for (comp, (mm, (q, r))) in [(&*m11, (qx, &*rx)), (&*m22, (qy, &*ry))]
-                        .into_iter()
-                        .enumerate()
-                    {
-                        if !factored {
-                            factor_subsystem(mm, m, &sel[..ns], &mut lu[comp], &mut piv[comp]);
-                        }
-                        for (c, &a) in sel[..ns].iter().enumerate() {
-                            let mut v = -r[a];
-                            for b in 0..m {
-                                if st[b] != STICK {
-                                    v -= mm[a * m + b] * q[b];
-                                }
-                            }
-                            rhs[c] = v;
-                        }
-                        solve_factored(ns, &lu[comp], &piv[comp], &mut rhs[..ns]);
-                        for (c, &a) in sel[..ns].iter().enumerate() {
-                            q[a] = rhs[c];
-                        }
-                    }
-                    factored = true;
-                }
-                // stick elements over the bound start to slip
-                for a in 0..m {
-                    if lw.st[a] == STICK {
-                        let g = bound[j * nx + lw.idx[a]];
-                        let t = lw.qx[a].hypot(lw.qy[a]);
-                        if t > g * (1.0 + 1e-12) {
-                            lw.st[a] = SLIP;
-                            lw.qx[a] *= g / t;
-                            lw.qy[a] *= g / t;
-                            changed = true;
-                        }
-                    }
-                }
-                // slipping elements: exact element solution in the field of the others
-                let mut dmax: f64 = 0.0;
-                for a in 0..m {
-                    if lw.st[a] != SLIP {
-                        continue;
-                    }
-                    let (mut s0x, mut s0y) = (lw.rx[a], lw.ry[a]);
-                    for b in 0..m {
-                        if b != a {
-                            s0x += lw.m11[a * m + b] * lw.qx[b];
-                            s0y += lw.m22[a * m + b] * lw.qy[b];
-                        }
-                    }
-                    let g = bound[j * nx + lw.idx[a]];
-                    let (p, st) = element_solution([s0x, s0y], d, g, g);
-                    dmax = dmax.max((p[0] - lw.qx[a]).abs().max((p[1] - lw.qy[a]).abs()));
-                    lw.qx[a] = p[0];
-                    lw.qy[a] = p[1];
-                    if st != SLIP {
-                        lw.st[a] = st;
-                        changed = true;
-                    }
-                }
-                if changed {
-                    factored = false;
-                } else if dmax <= 0.1 * tol * scale {
-                    break;
-                }
-            }
-            // write back and update the slip of all contact elements
-            for a in 0..m {
-                let is = lw.idx[a];
-                let e = j * nx + is;
-                state[e] = lw.st[a];
-                if lw.omega != 1.0 && lw.st[a] == STICK {
-                    // line SOR: over-relax stick elements that stay inside the static bound
-                    let rx = lw.ox[a] + lw.omega * (lw.qx[a] - lw.ox[a]);
-                    let ry = lw.oy[a] + lw.omega * (lw.qy[a] - lw.oy[a]);
-                    if rx.hypot(ry) <= bound[e] {
-                        lw.qx[a] = rx;
-                        lw.qy[a] = ry;
-                    }
-                }
-                let dp = [lw.qx[a] - lw.ox[a], lw.qy[a] - lw.oy[a]];
-                if dp[0] == 0.0 && dp[1] == 0.0 {
-                    continue;
-                }
-                max_change = max_change.max(dp[0].abs().max(dp[1].abs()));
-                px[e] = lw.qx[a];
-                py[e] = lw.qy[a];
-                for jt in jlo..=jhi {
-                    let (ta, tb) = (spans.lo[jt], spans.hi[jt]);
-                    if ta > tb {
-                        continue;
-                    }
-                    let r11 = &k.c11.row(jt, is, j)[ta..=tb];
-                    let r12 = &k.c12.row(jt, is, j)[ta..=tb];
-                    let r22 = &k.c22.row(jt, is, j)[ta..=tb];
-                    let ox = &mut sx[jt * nx + ta..=jt * nx + tb];
-                    for ((o, k11), k12) in ox.iter_mut().zip(r11).zip(r12) {
-                        *o += k11 * dp[0] + k12 * dp[1];
-                    }
-                    let oy = &mut sy[jt * nx + ta..=jt * nx + tb];
-                    for ((o, k12), k22) in oy.iter_mut().zip(r12).zip(r22) {
-                        *o += k12 * dp[0] + k22 * dp[1];
-                    }
-                }
-            }
+            let m = line.gather_row(j, pn, t, state);
+            line.solve_row(j, m, bound, d, tol, scale);
+            max_change = max_change.max(line.update_row(j, m, (jlo, jhi), bound, t, state));
         }
         residual = max_change / scale;
         if residual < tol {
@@ -494,6 +331,215 @@ pub fn solve_tangential(
         iterations,
         residual,
         converged,
+    }
+}
+
+impl LineSolver<'_> {
+    /// Row j of the line Gauss–Seidel: collects the row's contact elements, their diagonal
+    /// blocks of C (the row matrices of the x and y components, m/Pa), tractions (Pa) and
+    /// states, and the slip without the row's own tractions (m). Returns the number of the
+    /// row's contact elements.
+    fn gather_row(&mut self, j: usize, pn: &[f64], t: &Tractions, state: &[u8]) -> usize {
+        let (k, spans, lw) = (self.k, &*self.spans, &mut *self.lw);
+        let nx = k.c11.nx;
+        let (px, py, sx, sy) = (&*t.px, &*t.py, &*t.sx, &*t.sy);
+        let (a0, b0) = (spans.lo[j], spans.hi[j]);
+        // the row's contact elements
+        let mut m = 0;
+        for i in a0..=b0 {
+            if pn[j * nx + i] > 0.0 {
+                lw.idx[m] = i;
+                m += 1;
+            }
+        }
+        // row matrices and the slip without the row's own tractions
+        for a in 0..m {
+            for b in 0..m {
+                lw.m11[a * m + b] = k.c11.at(lw.idx[a], j, lw.idx[b], j);
+                lw.m22[a * m + b] = k.c22.at(lw.idx[a], j, lw.idx[b], j);
+            }
+        }
+        for a in 0..m {
+            let e = j * nx + lw.idx[a];
+            lw.qx[a] = px[e];
+            lw.qy[a] = py[e];
+            lw.ox[a] = px[e];
+            lw.oy[a] = py[e];
+            lw.st[a] = state[e];
+        }
+        for a in 0..m {
+            let e = j * nx + lw.idx[a];
+            let (mut cx, mut cy) = (0.0, 0.0);
+            for b in 0..m {
+                cx += lw.m11[a * m + b] * lw.qx[b];
+                cy += lw.m22[a * m + b] * lw.qy[b];
+            }
+            lw.rx[a] = sx[e] - cx;
+            lw.ry[a] = sy[e] - cy;
+        }
+        m
+    }
+
+    /// The exact solution of row j's `m` contact elements, the other rows' tractions held: an
+    /// active-set iteration on the row's stick/slip states, the stick elements' S = 0 solved
+    /// directly (LU of the stick subsystem), the slip elements by the exact element solution
+    /// on their bound (Pa), until no state changes and the slip tractions move by less than
+    /// `0.1 tol scale` (Pa). `d` is the diagonal (A11(0), A22(0)) (m/Pa).
+    fn solve_row(&mut self, j: usize, m: usize, bound: &[f64], d: [f64; 2], tol: f64, scale: f64) {
+        let lw = &mut *self.lw;
+        let nx = self.k.c11.nx;
+        // active-set iteration on the row
+        let mut factored = false;
+        for _ in 0..30 {
+            let mut changed = false;
+            // stick elements: S = 0 solved directly with the slip tractions held
+            let mut ns = 0;
+            for a in 0..m {
+                if lw.st[a] == STICK {
+                    lw.sel[ns] = a;
+                    ns += 1;
+                }
+            }
+            if ns > 0 {
+                let LineWorkspace {
+                    m11,
+                    m22,
+                    lu,
+                    piv,
+                    rx,
+                    ry,
+                    qx,
+                    qy,
+                    st,
+                    rhs,
+                    sel,
+                    ..
+                } = &mut *lw;
+                for (comp, (mm, (q, r))) in [(&*m11, (qx, &*rx)), (&*m22, (qy, &*ry))]
+                    .into_iter()
+                    .enumerate()
+                {
+                    if !factored {
+                        factor_subsystem(mm, m, &sel[..ns], &mut lu[comp], &mut piv[comp]);
+                    }
+                    for (c, &a) in sel[..ns].iter().enumerate() {
+                        let mut v = -r[a];
+                        for b in 0..m {
+                            if st[b] != STICK {
+                                v -= mm[a * m + b] * q[b];
+                            }
+                        }
+                        rhs[c] = v;
+                    }
+                    solve_factored(ns, &lu[comp], &piv[comp], &mut rhs[..ns]);
+                    for (c, &a) in sel[..ns].iter().enumerate() {
+                        q[a] = rhs[c];
+                    }
+                }
+                factored = true;
+            }
+            // stick elements over the bound start to slip
+            for a in 0..m {
+                if lw.st[a] == STICK {
+                    let g = bound[j * nx + lw.idx[a]];
+                    let t = lw.qx[a].hypot(lw.qy[a]);
+                    if t > g * (1.0 + 1e-12) {
+                        lw.st[a] = SLIP;
+                        lw.qx[a] *= g / t;
+                        lw.qy[a] *= g / t;
+                        changed = true;
+                    }
+                }
+            }
+            // slipping elements: exact element solution in the field of the others
+            let mut dmax: f64 = 0.0;
+            for a in 0..m {
+                if lw.st[a] != SLIP {
+                    continue;
+                }
+                let (mut s0x, mut s0y) = (lw.rx[a], lw.ry[a]);
+                for b in 0..m {
+                    if b != a {
+                        s0x += lw.m11[a * m + b] * lw.qx[b];
+                        s0y += lw.m22[a * m + b] * lw.qy[b];
+                    }
+                }
+                let g = bound[j * nx + lw.idx[a]];
+                let (p, st) = element_solution([s0x, s0y], d, g, g);
+                dmax = dmax.max((p[0] - lw.qx[a]).abs().max((p[1] - lw.qy[a]).abs()));
+                lw.qx[a] = p[0];
+                lw.qy[a] = p[1];
+                if st != SLIP {
+                    lw.st[a] = st;
+                    changed = true;
+                }
+            }
+            if changed {
+                factored = false;
+            } else if dmax <= 0.1 * tol * scale {
+                break;
+            }
+        }
+    }
+
+    /// Writes row j's solution back (states, tractions (Pa), with over-relaxation of the
+    /// stick elements, `LineWorkspace::omega`) and adds the change of its tractions to the
+    /// slip (m) of every contact element of the rows `rows = (jlo, jhi)`. Returns the largest
+    /// change of a traction component (Pa).
+    fn update_row(
+        &mut self,
+        j: usize,
+        m: usize,
+        rows: (usize, usize),
+        bound: &[f64],
+        t: &mut Tractions,
+        state: &mut [u8],
+    ) -> f64 {
+        let (k, spans, lw) = (self.k, &*self.spans, &mut *self.lw);
+        let nx = k.c11.nx;
+        let (jlo, jhi) = rows;
+        let (px, py, sx, sy) = (&mut *t.px, &mut *t.py, &mut *t.sx, &mut *t.sy);
+        let mut max_change: f64 = 0.0;
+        // write back and update the slip of all contact elements
+        for a in 0..m {
+            let is = lw.idx[a];
+            let e = j * nx + is;
+            state[e] = lw.st[a];
+            if lw.omega != 1.0 && lw.st[a] == STICK {
+                // line SOR: over-relax stick elements that stay inside the static bound
+                let rx = lw.ox[a] + lw.omega * (lw.qx[a] - lw.ox[a]);
+                let ry = lw.oy[a] + lw.omega * (lw.qy[a] - lw.oy[a]);
+                if rx.hypot(ry) <= bound[e] {
+                    lw.qx[a] = rx;
+                    lw.qy[a] = ry;
+                }
+            }
+            let dp = [lw.qx[a] - lw.ox[a], lw.qy[a] - lw.oy[a]];
+            if dp[0] == 0.0 && dp[1] == 0.0 {
+                continue;
+            }
+            max_change = max_change.max(dp[0].abs().max(dp[1].abs()));
+            px[e] = lw.qx[a];
+            py[e] = lw.qy[a];
+            for jt in jlo..=jhi {
+                let (ta, tb) = (spans.lo[jt], spans.hi[jt]);
+                if ta > tb {
+                    continue;
+                }
+                let r11 = &k.c11.row(jt, is, j)[ta..=tb];
+                let r12 = &k.c12.row(jt, is, j)[ta..=tb];
+                let r22 = &k.c22.row(jt, is, j)[ta..=tb];
+                let ox = &mut sx[jt * nx + ta..=jt * nx + tb];
+                for ((o, k11), k12) in ox.iter_mut().zip(r11).zip(r12) {
+                    *o += k11 * dp[0] + k12 * dp[1];
+                }
+                let oy = &mut sy[jt * nx + ta..=jt * nx + tb];
+                for ((o, k12), k22) in oy.iter_mut().zip(r12).zip(r22) {
+                    *o += k12 * dp[0] + k22 * dp[1];
+                }
+            }
+        }
+        max_change
     }
 }
 
