@@ -340,7 +340,7 @@ impl LineSolver<'_> {
     /// states, and the slip without the row's own tractions (m). Returns the number of the
     /// row's contact elements.
     fn gather_row(&mut self, j: usize, pn: &[f64], t: &Tractions, state: &[u8]) -> usize {
-        let (k, spans, lw) = (self.k, &*self.spans, &mut *self.lw);
+        let (k, spans, lw) = (self.k, self.spans, &mut *self.lw);
         let nx = k.c11.nx;
         let (px, py, sx, sy) = (&*t.px, &*t.py, &*t.sx, &*t.sy);
         let (a0, b0) = (spans.lo[j], spans.hi[j]);
@@ -495,7 +495,7 @@ impl LineSolver<'_> {
         t: &mut Tractions,
         state: &mut [u8],
     ) -> f64 {
-        let (k, spans, lw) = (self.k, &*self.spans, &mut *self.lw);
+        let (k, spans, lw) = (self.k, self.spans, &mut *self.lw);
         let nx = k.c11.nx;
         let (jlo, jhi) = rows;
         let (px, py, sx, sy) = (&mut *t.px, &mut *t.py, &mut *t.sx, &mut *t.sy);

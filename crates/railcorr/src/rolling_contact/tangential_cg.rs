@@ -222,32 +222,162 @@ fn precondition(
     }
 }
 
-/// Solves the tangential problem with fixed bounds `b.bound` (Pa). `base = [bx, by]` (m) is
-/// the part of the slip independent of the present tractions; on return `t.sx, t.sy` hold the
-/// slip `b + A p` of the solution. `d` is the diagonal (A11(0), A22(0)) (m/Pa); other
-/// arguments as [`super::tangential::solve_tangential`].
-pub fn solve_tangential_cg(
-    op: &mut TangentialOperator,
-    b: &Bounds,
-    base: [&[f64]; 2],
-    t: &mut Tractions,
-    state: &mut [u8],
-    ws: &mut CgWorkspace,
-    stop: Stop,
-) -> TangentialOutcome {
-    let Bounds {
-        pn,
-        bound,
-        mu_scale,
-    } = *b;
-    let [bx, by] = base;
-    let (px, py, sx, sy) = (&mut *t.px, &mut *t.py, &mut *t.sx, &mut *t.sy);
-    let Stop { tol, max_iter } = stop;
+impl CgWorkspace {
+    /// The residual of the Newton system on the tangent space at the present tractions `p`
+    /// (Pa) and slip `s` (m), `ps = [px, py, sx, sy]`: in stick `r = -S` (m), in slip the
+    /// tangential part of -S along the circle's tangent t with the multiplier mu = -(S . n)/g
+    /// (m/Pa), with its Jacobi-preconditioned `z` and a zero Newton step `e`. `d` is the
+    /// diagonal (A11(0), A22(0)) (m/Pa). Returns `|r|^2` (m^2).
+    fn newton_residual(
+        &mut self,
+        state: &[u8],
+        bound: &[f64],
+        ps: [&[f64]; 4],
+        d: [f64; 2],
+    ) -> f64 {
+        let [px, py, sx, sy] = ps;
+        let CgWorkspace {
+            rx,
+            ry,
+            zx,
+            zy,
+            ex,
+            ey,
+            tx,
+            ty,
+            mu,
+            active,
+            ..
+        } = self;
+        let active = &active[..];
+        let mut rr0 = 0.0;
+        for &e in active {
+            ex[e] = 0.0;
+            ey[e] = 0.0;
+            match state[e] {
+                STICK => {
+                    rx[e] = -sx[e];
+                    ry[e] = -sy[e];
+                    zx[e] = rx[e] / d[0];
+                    zy[e] = ry[e] / d[1];
+                }
+                SLIP => {
+                    let g = bound[e];
+                    let (nx, ny) = (px[e] / g, py[e] / g);
+                    tx[e] = -ny;
+                    ty[e] = nx;
+                    // S = -mu p: mu = -(S . n)/g, >= 0 here (the partition update before
+                    // turned the slip elements with a negative multiplier to stick)
+                    mu[e] = (-(sx[e] * nx + sy[e] * ny) / g).max(0.0);
+                    let w = -(sx[e] * tx[e] + sy[e] * ty[e]);
+                    rx[e] = w * tx[e];
+                    ry[e] = w * ty[e];
+                    let diag = d[0] * tx[e] * tx[e] + d[1] * ty[e] * ty[e] + mu[e];
+                    zx[e] = rx[e] / diag;
+                    zy[e] = ry[e] / diag;
+                }
+                _ => {
+                    rx[e] = 0.0;
+                    ry[e] = 0.0;
+                    zx[e] = 0.0;
+                    zy[e] = 0.0;
+                }
+            }
+            rr0 += rx[e] * rx[e] + ry[e] * ry[e];
+        }
+        rr0
+    }
+
+    /// The Newton step `e` (Pa) on the tangent space: preconditioned CG on `M e = r`
+    /// ([`apply_m`], [`precondition`]) from the residual of [`CgWorkspace::newton_residual`]
+    /// (`rr0 = |r|^2`, m^2) until `|r|^2 <= target`, 200 iterations, or `products` (the count
+    /// of operator products, updated) reaches `max_iter`.
+    fn newton_direction(
+        &mut self,
+        op: &mut TangentialOperator,
+        state: &[u8],
+        rr0: f64,
+        target: f64,
+        products: &mut usize,
+        max_iter: usize,
+    ) {
+        let CgWorkspace {
+            rx,
+            ry,
+            zx,
+            zy,
+            dx,
+            dy,
+            qx,
+            qy,
+            ex,
+            ey,
+            tx,
+            ty,
+            mu,
+            wx,
+            wy,
+            active,
+        } = self;
+        let active = &active[..];
+        let tan = Tangent {
+            active,
+            state,
+            tx,
+            ty,
+            mu,
+        };
+        precondition(op, &tan, [rx, ry], [zx, zy], [wx, wy]);
+        *products += 1;
+        let mut rz = 0.0;
+        for &e in active {
+            rz += rx[e] * zx[e] + ry[e] * zy[e];
+            dx[e] = zx[e];
+            dy[e] = zy[e];
+        }
+        let mut rr = rr0;
+        let mut inner = 0usize;
+        while rr > target && *products < max_iter && inner < 200 {
+            inner += 1;
+            apply_m(op, &tan, [dx, dy], [qx, qy]);
+            *products += 1;
+            let dq: f64 = active.iter().map(|&e| dx[e] * qx[e] + dy[e] * qy[e]).sum();
+            if dq <= 0.0 {
+                break;
+            }
+            let alpha = rz / dq;
+            let (mut rz_new, mut rr_new) = (0.0, 0.0);
+            for &e in active {
+                ex[e] += alpha * dx[e];
+                ey[e] += alpha * dy[e];
+                rx[e] -= alpha * qx[e];
+                ry[e] -= alpha * qy[e];
+                rr_new += rx[e] * rx[e] + ry[e] * ry[e];
+            }
+            if rr_new <= target {
+                break;
+            }
+            precondition(op, &tan, [rx, ry], [zx, zy], [wx, wy]);
+            *products += 1;
+            for &e in active {
+                rz_new += rx[e] * zx[e] + ry[e] * zy[e];
+            }
+            let beta = rz_new / rz;
+            rz = rz_new;
+            rr = rr_new;
+            for &e in active {
+                dx[e] = zx[e] + beta * dx[e];
+                dy[e] = zy[e] + beta * dy[e];
+            }
+        }
+    }
+}
+
+/// The warm start onto the bounds (Pa): tractions outside the contact 0 (state OUTSIDE), a
+/// new contact element in stick, a traction beyond its bound onto it (slip), a slip element
+/// inside its bound out onto it (or stick at zero traction).
+fn onto_bounds(pn: &[f64], bound: &[f64], px: &mut [f64], py: &mut [f64], state: &mut [u8]) {
     let n = pn.len();
-    let d = op.d;
-    op.set_area(pn);
-    let pmax = pn.iter().cloned().fold(0.0, f64::max);
-    let scale = mu_scale * pmax;
     for e in 0..n {
         if pn[e] <= 0.0 {
             state[e] = OUTSIDE;
@@ -274,6 +404,105 @@ pub fn solve_tangential_cg(
             }
         }
     }
+}
+
+/// The Newton step `e = [ex, ey]` (Pa) taken from `p = [px, py]`, and the tractions back onto
+/// the circles of their bounds (Pa) where they slip or go beyond it (a stick element beyond
+/// its bound starts to slip). Returns the number of elements that started to slip.
+fn step_onto_circles(
+    active: &[usize],
+    bound: &[f64],
+    e: [&[f64]; 2],
+    p: [&mut [f64]; 2],
+    state: &mut [u8],
+) -> usize {
+    let ([ex, ey], [px, py]) = (e, p);
+    let mut changed = 0usize;
+    for &e in active {
+        let (mut ux, mut uy) = (px[e] + ex[e], py[e] + ey[e]);
+        let t = ux.hypot(uy);
+        let g = bound[e];
+        if state[e] == SLIP || t > g * (1.0 + 1e-12) {
+            if state[e] == STICK {
+                state[e] = SLIP;
+                changed += 1;
+            }
+            if t > 0.0 {
+                ux *= g / t;
+                uy *= g / t;
+            }
+        }
+        px[e] = ux;
+        py[e] = uy;
+    }
+    changed
+}
+
+/// The traction-equivalent residual (Pa) of the iterate `ps = [px, py, sx, sy]` (Pa, m) and
+/// the number of slip elements whose multiplier has turned negative; `d` the diagonal
+/// (A11(0), A22(0)) (m/Pa).
+fn iterate_residual(
+    active: &[usize],
+    state: &[u8],
+    bound: &[f64],
+    ps: [&[f64]; 4],
+    d: [f64; 2],
+) -> (f64, usize) {
+    let [px, py, sx, sy] = ps;
+    // the traction-equivalent residual of the new iterate: the change a Gauss-Seidel
+    // update of each element alone would make (|S|/d in stick, the tangential part of S
+    // over its diagonal in slip), the measure of the line solver; a slip element whose
+    // multiplier has turned negative would stick: not converged
+    let mut rmax: f64 = 0.0;
+    let mut flips = 0usize;
+    for &e in active {
+        match state[e] {
+            STICK => {
+                rmax = rmax.max((sx[e] / d[0]).abs()).max((sy[e] / d[1]).abs());
+            }
+            SLIP => {
+                let g = bound[e];
+                let (nx, ny) = (px[e] / g, py[e] / g);
+                let st = -(sx[e] * -ny + sy[e] * nx);
+                let diag = d[0] * ny * ny + d[1] * nx * nx;
+                rmax = rmax.max((st / diag).abs());
+                if sx[e] * nx + sy[e] * ny > 0.0 {
+                    flips += 1;
+                }
+            }
+            _ => {}
+        }
+    }
+    (rmax, flips)
+}
+
+/// Solves the tangential problem with fixed bounds `b.bound` (Pa). `base = [bx, by]` (m) is
+/// the part of the slip independent of the present tractions; on return `t.sx, t.sy` hold the
+/// slip `b + A p` of the solution. `d` is the diagonal (A11(0), A22(0)) (m/Pa); other
+/// arguments as [`super::tangential::solve_tangential`].
+pub fn solve_tangential_cg(
+    op: &mut TangentialOperator,
+    b: &Bounds,
+    base: [&[f64]; 2],
+    t: &mut Tractions,
+    state: &mut [u8],
+    ws: &mut CgWorkspace,
+    stop: Stop,
+) -> TangentialOutcome {
+    let Bounds {
+        pn,
+        bound,
+        mu_scale,
+    } = *b;
+    let [bx, by] = base;
+    let (px, py, sx, sy) = (&mut *t.px, &mut *t.py, &mut *t.sx, &mut *t.sy);
+    let Stop { tol, max_iter } = stop;
+    let n = pn.len();
+    let d = op.d;
+    op.set_area(pn);
+    let pmax = pn.iter().cloned().fold(0.0, f64::max);
+    let scale = mu_scale * pmax;
+    onto_bounds(pn, bound, px, py, state);
     // the contact elements; every vector that enters a product is zero elsewhere (set here
     // once, the iterations then write on the contact elements only)
     ws.active.clear();
@@ -319,156 +548,16 @@ pub fn solve_tangential_cg(
             }
         }
         // ---- the Newton system on the tangent space ----
-        let CgWorkspace {
-            rx,
-            ry,
-            zx,
-            zy,
-            dx,
-            dy,
-            qx,
-            qy,
-            ex,
-            ey,
-            tx,
-            ty,
-            mu,
-            wx,
-            wy,
-            active,
-        } = &mut *ws;
-        let active = &active[..];
-        let mut rr0 = 0.0;
-        let mut rz = 0.0;
-        for &e in active {
-            ex[e] = 0.0;
-            ey[e] = 0.0;
-            match state[e] {
-                STICK => {
-                    rx[e] = -sx[e];
-                    ry[e] = -sy[e];
-                    zx[e] = rx[e] / d[0];
-                    zy[e] = ry[e] / d[1];
-                }
-                SLIP => {
-                    let g = bound[e];
-                    let (nx, ny) = (px[e] / g, py[e] / g);
-                    tx[e] = -ny;
-                    ty[e] = nx;
-                    // S = -mu p: mu = -(S . n)/g, >= 0 here (checked above)
-                    mu[e] = (-(sx[e] * nx + sy[e] * ny) / g).max(0.0);
-                    let w = -(sx[e] * tx[e] + sy[e] * ty[e]);
-                    rx[e] = w * tx[e];
-                    ry[e] = w * ty[e];
-                    let diag = d[0] * tx[e] * tx[e] + d[1] * ty[e] * ty[e] + mu[e];
-                    zx[e] = rx[e] / diag;
-                    zy[e] = ry[e] / diag;
-                }
-                _ => {
-                    rx[e] = 0.0;
-                    ry[e] = 0.0;
-                    zx[e] = 0.0;
-                    zy[e] = 0.0;
-                }
-            }
-            rr0 += rx[e] * rx[e] + ry[e] * ry[e];
-        }
-        let tan = Tangent {
-            active,
-            state,
-            tx,
-            ty,
-            mu,
-        };
-        precondition(op, &tan, [rx, ry], [zx, zy], [wx, wy]);
-        products += 1;
-        for &e in active {
-            rz += rx[e] * zx[e] + ry[e] * zy[e];
-            dx[e] = zx[e];
-            dy[e] = zy[e];
-        }
+        let rr0 = ws.newton_residual(state, bound, [px, py, sx, sy], d);
         // inner CG (inexact Newton): to 1e-2 of the initial residual, or to a
         // traction-equivalent residual below half the tolerance, whichever comes first
         let target = (1e-4 * rr0).max((0.5 * tol * scale * d[0].min(d[1])).powi(2));
-        let mut rr = rr0;
-        let mut inner = 0usize;
-        while rr > target && products < max_iter && inner < 200 {
-            inner += 1;
-            apply_m(op, &tan, [dx, dy], [qx, qy]);
-            products += 1;
-            let dq: f64 = active.iter().map(|&e| dx[e] * qx[e] + dy[e] * qy[e]).sum();
-            if dq <= 0.0 {
-                break;
-            }
-            let alpha = rz / dq;
-            let (mut rz_new, mut rr_new) = (0.0, 0.0);
-            for &e in active {
-                ex[e] += alpha * dx[e];
-                ey[e] += alpha * dy[e];
-                rx[e] -= alpha * qx[e];
-                ry[e] -= alpha * qy[e];
-                rr_new += rx[e] * rx[e] + ry[e] * ry[e];
-            }
-            if rr_new <= target {
-                break;
-            }
-            precondition(op, &tan, [rx, ry], [zx, zy], [wx, wy]);
-            products += 1;
-            for &e in active {
-                rz_new += rx[e] * zx[e] + ry[e] * zy[e];
-            }
-            let beta = rz_new / rz;
-            rz = rz_new;
-            rr = rr_new;
-            for &e in active {
-                dx[e] = zx[e] + beta * dx[e];
-                dy[e] = zy[e] + beta * dy[e];
-            }
-        }
+        ws.newton_direction(op, state, rr0, target, &mut products, max_iter);
         // ---- the step, back onto the circles, new slip elements ----
-        for &e in active {
-            let (mut ux, mut uy) = (px[e] + ex[e], py[e] + ey[e]);
-            let t = ux.hypot(uy);
-            let g = bound[e];
-            if state[e] == SLIP || t > g * (1.0 + 1e-12) {
-                if state[e] == STICK {
-                    state[e] = SLIP;
-                    changed += 1;
-                }
-                if t > 0.0 {
-                    ux *= g / t;
-                    uy *= g / t;
-                }
-            }
-            px[e] = ux;
-            py[e] = uy;
-        }
+        changed += step_onto_circles(&ws.active, bound, [&ws.ex, &ws.ey], [px, py], state);
         slip_of(op, px, py, sx, sy);
         products += 1;
-        // the traction-equivalent residual of the new iterate: the change a Gauss-Seidel
-        // update of each element alone would make (|S|/d in stick, the tangential part of S
-        // over its diagonal in slip), the measure of the line solver; a slip element whose
-        // multiplier has turned negative would stick: not converged
-        let mut rmax: f64 = 0.0;
-        let mut flips = 0usize;
-        for &e in active {
-            match state[e] {
-                STICK => {
-                    rmax = rmax.max((sx[e] / d[0]).abs()).max((sy[e] / d[1]).abs());
-                }
-                SLIP => {
-                    let g = bound[e];
-                    let (nx, ny) = (px[e] / g, py[e] / g);
-                    let st = -(sx[e] * -ny + sy[e] * nx);
-                    let diag = d[0] * ny * ny + d[1] * nx * nx;
-                    rmax = rmax.max((st / diag).abs());
-                    if sx[e] * nx + sy[e] * ny > 0.0 {
-                        flips += 1;
-                    }
-                }
-                _ => {}
-            }
-        }
+        let (rmax, flips) = iterate_residual(&ws.active, state, bound, [px, py, sx, sy], d);
         residual = rmax / scale;
         if residual < tol && changed == 0 && flips == 0 {
             converged = true;
