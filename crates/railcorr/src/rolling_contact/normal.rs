@@ -158,25 +158,7 @@ pub fn solve_normal(
         }
         let tau = if den > 0.0 { num / den } else { 0.0 };
         ws.p_old.copy_from_slice(p);
-        let mut overlap = false;
-        let mut ncorr = 0usize;
-        for k in 0..n {
-            ws.corr[k] = 0.0;
-            if p[k] > 0.0 {
-                let v = p[k] - tau * ws.t[k];
-                if v < 0.0 {
-                    ws.corr[k] = -v;
-                    ncorr += 1;
-                }
-                p[k] = v.max(0.0);
-            } else if ws.g[k] < 0.0 {
-                // penetration outside the contact set: enter it (Polonsky & Keer step 6)
-                p[k] -= tau * ws.g[k];
-                ws.corr[k] = -tau * ws.g[k];
-                ncorr += 1;
-                overlap = true;
-            }
-        }
+        let (ncorr, overlap) = project(p, ws, tau);
         if incremental {
             // u = A p_new = A p_old - tau A t + A corr
             for k in 0..n {
@@ -202,12 +184,7 @@ pub fn solve_normal(
             None => load_target / area,
             Some(_) => p.iter().sum::<f64>().max(f64::MIN_POSITIVE),
         };
-        residual = p
-            .iter()
-            .zip(&ws.p_old)
-            .map(|(a, b)| (a - b).abs())
-            .sum::<f64>()
-            / scale;
+        residual = relative_change(p, &ws.p_old, scale);
         if residual < tol {
             converged = true;
             break;
@@ -220,15 +197,8 @@ pub fn solve_normal(
     let nnz = p.iter().filter(|x| **x > 0.0).count();
     op.apply(p, u, nnz);
     if q_fixed.is_none() {
-        let (mut s, mut c) = (0.0, 0usize);
-        for k in 0..n {
-            if p[k] > 0.0 {
-                s += u[k] + h[k];
-                c += 1;
-            }
-        }
-        if c > 0 {
-            approach = s / c as f64;
+        if let Some(q) = mean_approach(p, u, h) {
+            approach = q;
         }
     }
     NormalOutcome {
@@ -296,6 +266,52 @@ fn initial_guess(
     }
 
     None
+}
+
+/// Polonsky & Keer's step with its projection: `p -= tau t` (Pa) on the contact set, clamped
+/// at 0, and the penetrating elements outside it (`g < 0`, m) entering it (step 6 of their
+/// algorithm); `ws.corr` receives the change of the pressure off the CG step. Returns the
+/// number of corrected elements and whether any entered (the conjugation restarts).
+fn project(p: &mut [f64], ws: &mut NormalWorkspace, tau: f64) -> (usize, bool) {
+    let mut overlap = false;
+    let mut ncorr = 0usize;
+    for k in 0..p.len() {
+        ws.corr[k] = 0.0;
+        if p[k] > 0.0 {
+            let v = p[k] - tau * ws.t[k];
+            if v < 0.0 {
+                ws.corr[k] = -v;
+                ncorr += 1;
+            }
+            p[k] = v.max(0.0);
+        } else if ws.g[k] < 0.0 {
+            // penetration outside the contact set: enter it (Polonsky & Keer step 6)
+            p[k] -= tau * ws.g[k];
+            ws.corr[k] = -tau * ws.g[k];
+            ncorr += 1;
+            overlap = true;
+        }
+    }
+    (ncorr, overlap)
+}
+
+/// The relative L1 change `sum |p - p_old| / scale` (-) of the pressure in one iteration, the
+/// stop criterion of both normal solvers.
+fn relative_change(p: &[f64], p_old: &[f64], scale: f64) -> f64 {
+    p.iter().zip(p_old).map(|(a, b)| (a - b).abs()).sum::<f64>() / scale
+}
+
+/// The approach under a prescribed load (m): the mean of `h + u` over the contact area (the
+/// deformed distance is then zero on average there); None without contact.
+fn mean_approach(p: &[f64], u: &[f64], h: &[f64]) -> Option<f64> {
+    let (mut s, mut c) = (0.0, 0usize);
+    for k in 0..p.len() {
+        if p[k] > 0.0 {
+            s += u[k] + h[k];
+            c += 1;
+        }
+    }
+    (c > 0).then(|| s / c as f64)
 }
 
 /// The normal solver of the new path (issue 9): Vollebregt's NORM-CG in its essentials
@@ -431,7 +447,6 @@ impl NormalPcg {
             max_iter,
         } = *pb;
         let n = h.len();
-        let nx = self.a.nx;
         if let Some(out) = initial_guess(h, area, cond, p, u) {
             return out;
         }
@@ -440,17 +455,7 @@ impl NormalPcg {
             NormalCondition::Approach(q) => (f64::NAN, Some(q)),
         };
         let load = q_fixed.is_none();
-        for k in 0..n {
-            self.member[k] = p[k] > 0.0;
-        }
-        // targets: the contact area and the elements below the approach (estimated below)
-        let mut ncon = self.member.iter().filter(|m| **m).count();
-        self.target.copy_from_slice(&self.member);
-        let member = &self.member;
-        self.c.set(nx, |k| member[k]);
-        self.t.lo.copy_from_slice(&self.c.lo);
-        self.t.hi.copy_from_slice(&self.c.hi);
-        self.set_window();
+        let mut ncon = self.start_sets(p);
         let mut refresh = true;
         let mut approach = q_fixed.unwrap_or(0.0);
         let mut residual = f64::INFINITY;
@@ -462,10 +467,7 @@ impl NormalPcg {
         for it in 0..max_iter {
             if refresh || it % 8 == 0 {
                 // u on T from p, widening T to the elements below the approach
-                let mut ptmp = std::mem::take(&mut self.p_old);
-                ptmp.copy_from_slice(p);
-                self.product(false, &ptmp, u, false);
-                self.p_old = ptmp;
+                self.displacement_on_targets(p, u);
                 refresh = false;
             }
             // the approach of this iterate and the deformed distance on the contact area
@@ -480,158 +482,33 @@ impl NormalPcg {
                 }
             };
             approach = q;
-            // elements below the approach not yet targets: include (direct, few)
-            let mut widened = false;
-            for k in 0..n {
-                if !self.target[k] && h[k] < q {
-                    self.target[k] = true;
-                    self.t.include(k / nx, k % nx);
-                    widened = true;
-                }
-            }
-            if widened {
+            if self.widen_targets(h, q) {
                 self.set_window();
-                let mut ptmp = std::mem::take(&mut self.p_old);
-                ptmp.copy_from_slice(p);
-                self.product(false, &ptmp, u, false);
-                self.p_old = ptmp;
+                self.displacement_on_targets(p, u);
             }
             // active set: penetrating exterior elements enter (with zero pressure)
-            let mut entered = false;
-            for k in 0..n {
-                if self.target[k] && !self.member[k] && h[k] + u[k] - q < 0.0 {
-                    self.member[k] = true;
-                    self.c.include(k / nx, k % nx);
-                    ncon += 1;
-                    entered = true;
-                }
-            }
+            let entering = self.enter_penetrating(h, u, q);
+            ncon += entering;
+            let entered = entering > 0;
             if entered {
                 restart = true;
             }
             iterations = it + 1;
-            // residual -g on the contact area
-            for k in 0..n {
-                self.r[k] = if self.member[k] {
-                    -(h[k] + u[k] - q)
-                } else {
-                    0.0
-                };
-            }
-            // preconditioned residual, mean-free on the contact area under a prescribed load
-            let rtmp = std::mem::take(&mut self.r);
-            let mut ztmp = std::mem::take(&mut self.z);
-            self.product(true, &rtmp, &mut ztmp, true);
-            let mut zbar = 0.0;
-            for k in 0..n {
-                if self.member[k] {
-                    zbar += ztmp[k];
-                } else {
-                    ztmp[k] = 0.0;
-                }
-            }
-            zbar = if load { zbar / ncon.max(1) as f64 } else { 0.0 };
-            let (mut rz, mut zrp) = (0.0, 0.0);
-            for k in 0..n {
-                if self.member[k] {
-                    ztmp[k] -= zbar;
-                    rz += ztmp[k] * rtmp[k];
-                    zrp += ztmp[k] * self.r_prev[k];
-                }
-            }
-            let beta = if restart || rz_old <= 0.0 {
-                0.0
-            } else {
-                ((rz - zrp) / rz_old).max(0.0)
-            };
+            rz_old = self.search_direction(h, u, q, restart, rz_old, load.then_some(ncon));
             restart = false;
-            rz_old = rz;
-            for k in 0..n {
-                self.v[k] = if self.member[k] {
-                    ztmp[k] + beta * self.v[k]
-                } else {
-                    0.0
-                };
-            }
-            self.r_prev.copy_from_slice(&rtmp);
-            // q = A v on T; step along v
-            let vtmp = std::mem::take(&mut self.v);
-            let mut qtmp = std::mem::take(&mut self.q);
-            self.product(false, &vtmp, &mut qtmp, false);
-            let (mut num, mut den) = (0.0, 0.0);
-            let mut qbar = 0.0;
-            if load {
-                for k in 0..n {
-                    if self.member[k] {
-                        qbar += qtmp[k];
-                    }
-                }
-                qbar /= ncon.max(1) as f64;
-            }
-            for k in 0..n {
-                if self.member[k] {
-                    num += rtmp[k] * vtmp[k];
-                    den += (qtmp[k] - qbar) * vtmp[k];
-                }
-            }
-            let alpha = if den > 0.0 { num / den } else { 0.0 };
-            self.p_old.copy_from_slice(p);
-            let mut nclamp = 0usize;
-            for k in 0..n {
-                self.corr[k] = 0.0;
-                if self.member[k] {
-                    let pk = p[k] + alpha * vtmp[k];
-                    if pk < 0.0 {
-                        // negative pressure: leaves the contact area
-                        self.corr[k] = -pk;
-                        nclamp += 1;
-                        p[k] = 0.0;
-                        self.member[k] = false;
-                        ncon -= 1;
-                    } else {
-                        p[k] = pk;
-                    }
-                }
-                if self.target[k] {
-                    u[k] += alpha * qtmp[k];
-                }
-            }
-            self.r = rtmp;
-            self.z = ztmp;
-            self.v = vtmp;
-            self.q = qtmp;
+            let nclamp = self.step(p, u, load, &mut ncon);
             if nclamp > 0 {
                 restart = true;
-                // u += A corr on T (the clamped elements only)
-                let t = &self.t;
-                add_spans_sparse(&self.a, &self.corr, u, t);
-                if load {
-                    let total: f64 = p.iter().sum::<f64>() * area;
-                    if total <= 0.0 {
-                        break;
-                    }
-                    let s = load_target / total;
-                    p.iter_mut().for_each(|x| *x *= s);
-                    for k in 0..n {
-                        if self.target[k] {
-                            u[k] *= s;
-                        }
-                    }
+                if !self.after_clamp(p, u, area, load.then_some(load_target)) {
+                    break;
                 }
-                let member = &self.member;
-                self.c.set(nx, |k| member[k]);
             }
             let scale = if load {
                 load_target / area
             } else {
                 p.iter().sum::<f64>().max(f64::MIN_POSITIVE)
             };
-            residual = p
-                .iter()
-                .zip(&self.p_old)
-                .map(|(a, b)| (a - b).abs())
-                .sum::<f64>()
-                / scale;
+            residual = relative_change(p, &self.p_old, scale);
             if residual < tol && !entered && nclamp == 0 {
                 converged = true;
                 break;
@@ -641,9 +518,235 @@ impl NormalPcg {
                 break;
             }
         }
-        // the displacement of the solution: everywhere, or on the targets T only (the contact
-        // area and the elements below the approach; NaN elsewhere) — the products on T's
-        // bounding box instead of the whole grid (issue 10: the wear loop reads none of it)
+        self.final_displacement(p, u, everywhere);
+        if load {
+            if let Some(q) = mean_approach(p, u, h) {
+                approach = q;
+            }
+        }
+        NormalOutcome {
+            approach,
+            load: p.iter().sum::<f64>() * area,
+            iterations,
+            residual,
+            converged,
+        }
+    }
+
+    /// The contact area C (the elements of positive pressure `p`, Pa) and the first targets
+    /// T = C, with their row spans and FFT window. Returns the number of contact elements.
+    fn start_sets(&mut self, p: &[f64]) -> usize {
+        let n = p.len();
+        let nx = self.a.nx;
+        for k in 0..n {
+            self.member[k] = p[k] > 0.0;
+        }
+        // targets: the contact area and the elements below the approach (estimated below)
+        let ncon = self.member.iter().filter(|m| **m).count();
+        self.target.copy_from_slice(&self.member);
+        let member = &self.member;
+        self.c.set(nx, |k| member[k]);
+        self.t.lo.copy_from_slice(&self.c.lo);
+        self.t.hi.copy_from_slice(&self.c.hi);
+        self.set_window();
+        ncon
+    }
+
+    /// `u = A p` (m) on the targets T from the pressure `p` (Pa) on the contact area.
+    fn displacement_on_targets(&mut self, p: &[f64], u: &mut [f64]) {
+        let mut ptmp = std::mem::take(&mut self.p_old);
+        ptmp.copy_from_slice(p);
+        self.product(false, &ptmp, u, false);
+        self.p_old = ptmp;
+    }
+
+    /// Adds to the targets T the elements whose undeformed distance `h` (m) lies below the
+    /// approach `q` (m) (direct, few); returns whether T grew.
+    fn widen_targets(&mut self, h: &[f64], q: f64) -> bool {
+        let nx = self.a.nx;
+        // elements below the approach not yet targets: include (direct, few)
+        let mut widened = false;
+        for k in 0..h.len() {
+            if !self.target[k] && h[k] < q {
+                self.target[k] = true;
+                self.t.include(k / nx, k % nx);
+                widened = true;
+            }
+        }
+        widened
+    }
+
+    /// The active set's growth: target elements outside the contact area with a negative
+    /// deformed distance `h + u - q` (m) enter it (with zero pressure). Returns their number.
+    fn enter_penetrating(&mut self, h: &[f64], u: &[f64], q: f64) -> usize {
+        let nx = self.a.nx;
+        let mut entering = 0usize;
+        for k in 0..h.len() {
+            if self.target[k] && !self.member[k] && h[k] + u[k] - q < 0.0 {
+                self.member[k] = true;
+                self.c.include(k / nx, k % nx);
+                entering += 1;
+            }
+        }
+        entering
+    }
+
+    /// The CG direction v (Pa): the residual `r = -(h + u - q)` (m) on the contact area, its
+    /// preconditioned `z = M r` (Pa), mean-free on the contact area under a prescribed load
+    /// (`mean_over` = the number of contact elements), and the Polak–Ribière+ conjugation
+    /// `v = z + beta v` (`restart`: beta = 0). Returns `r . z`, the next `rz_old`.
+    fn search_direction(
+        &mut self,
+        h: &[f64],
+        u: &[f64],
+        q: f64,
+        restart: bool,
+        rz_old: f64,
+        mean_over: Option<usize>,
+    ) -> f64 {
+        let n = h.len();
+        // residual -g on the contact area
+        for k in 0..n {
+            self.r[k] = if self.member[k] {
+                -(h[k] + u[k] - q)
+            } else {
+                0.0
+            };
+        }
+        // preconditioned residual, mean-free on the contact area under a prescribed load
+        let rtmp = std::mem::take(&mut self.r);
+        let mut ztmp = std::mem::take(&mut self.z);
+        self.product(true, &rtmp, &mut ztmp, true);
+        let mut zbar = 0.0;
+        for k in 0..n {
+            if self.member[k] {
+                zbar += ztmp[k];
+            } else {
+                ztmp[k] = 0.0;
+            }
+        }
+        zbar = match mean_over {
+            Some(ncon) => zbar / ncon.max(1) as f64,
+            None => 0.0,
+        };
+        let (mut rz, mut zrp) = (0.0, 0.0);
+        for k in 0..n {
+            if self.member[k] {
+                ztmp[k] -= zbar;
+                rz += ztmp[k] * rtmp[k];
+                zrp += ztmp[k] * self.r_prev[k];
+            }
+        }
+        let beta = if restart || rz_old <= 0.0 {
+            0.0
+        } else {
+            ((rz - zrp) / rz_old).max(0.0)
+        };
+        for k in 0..n {
+            self.v[k] = if self.member[k] {
+                ztmp[k] + beta * self.v[k]
+            } else {
+                0.0
+            };
+        }
+        self.r_prev.copy_from_slice(&rtmp);
+        self.r = rtmp;
+        self.z = ztmp;
+        rz
+    }
+
+    /// The CG step along v: `q = A v` (m/Pa times Pa) on T, the step length (under a
+    /// prescribed load with the mean of q removed: the load is held), `p += alpha v` (Pa)
+    /// with the elements of negative pressure clamped to 0 and leaving the contact area
+    /// (their correction in `corr`, `ncon` reduced), and `u += alpha q` (m) on T. Keeps the
+    /// pressure before the step in `p_old`. Returns the number of clamped elements.
+    fn step(&mut self, p: &mut [f64], u: &mut [f64], load: bool, ncon: &mut usize) -> usize {
+        let n = p.len();
+        // q = A v on T; step along v
+        let vtmp = std::mem::take(&mut self.v);
+        let mut qtmp = std::mem::take(&mut self.q);
+        self.product(false, &vtmp, &mut qtmp, false);
+        let (mut num, mut den) = (0.0, 0.0);
+        let mut qbar = 0.0;
+        if load {
+            for k in 0..n {
+                if self.member[k] {
+                    qbar += qtmp[k];
+                }
+            }
+            qbar /= (*ncon).max(1) as f64;
+        }
+        for k in 0..n {
+            if self.member[k] {
+                num += self.r[k] * vtmp[k];
+                den += (qtmp[k] - qbar) * vtmp[k];
+            }
+        }
+        let alpha = if den > 0.0 { num / den } else { 0.0 };
+        self.p_old.copy_from_slice(p);
+        let mut nclamp = 0usize;
+        for k in 0..n {
+            self.corr[k] = 0.0;
+            if self.member[k] {
+                let pk = p[k] + alpha * vtmp[k];
+                if pk < 0.0 {
+                    // negative pressure: leaves the contact area
+                    self.corr[k] = -pk;
+                    nclamp += 1;
+                    p[k] = 0.0;
+                    self.member[k] = false;
+                    *ncon -= 1;
+                } else {
+                    p[k] = pk;
+                }
+            }
+            if self.target[k] {
+                u[k] += alpha * qtmp[k];
+            }
+        }
+        self.v = vtmp;
+        self.q = qtmp;
+        nclamp
+    }
+
+    /// After a step that clamped elements: `u += A corr` (m) on T, under a prescribed load
+    /// `load_target` (N) the pressure (Pa) and `u` rescaled to it (element area `area`, m^2),
+    /// and the contact area's row spans updated. Returns false when no pressure is left
+    /// under a prescribed load (the iteration stops).
+    fn after_clamp(
+        &mut self,
+        p: &mut [f64],
+        u: &mut [f64],
+        area: f64,
+        load_target: Option<f64>,
+    ) -> bool {
+        let (n, nx) = (p.len(), self.a.nx);
+        // u += A corr on T (the clamped elements only)
+        let t = &self.t;
+        add_spans_sparse(&self.a, &self.corr, u, t);
+        if let Some(load_target) = load_target {
+            let total: f64 = p.iter().sum::<f64>() * area;
+            if total <= 0.0 {
+                return false;
+            }
+            let s = load_target / total;
+            p.iter_mut().for_each(|x| *x *= s);
+            for k in 0..n {
+                if self.target[k] {
+                    u[k] *= s;
+                }
+            }
+        }
+        let member = &self.member;
+        self.c.set(nx, |k| member[k]);
+        true
+    }
+
+    /// The displacement `u = A p` (m) of the solution: everywhere, or on the targets T only
+    /// (the contact area and the elements below the approach; NaN elsewhere) — the products
+    /// on T's bounding box instead of the whole grid (the wear loop reads none of it).
+    fn final_displacement(&mut self, p: &[f64], u: &mut [f64], everywhere: bool) {
+        let (n, nx) = (p.len(), self.a.nx);
         let member = &self.member;
         self.c.set(nx, |k| member[k] && p[k] > 0.0);
         if everywhere {
@@ -660,25 +763,6 @@ impl NormalPcg {
                     *uk = f64::NAN;
                 }
             }
-        }
-        if load {
-            let (mut s, mut cnt) = (0.0, 0usize);
-            for k in 0..n {
-                if p[k] > 0.0 {
-                    s += u[k] + h[k];
-                    cnt += 1;
-                }
-            }
-            if cnt > 0 {
-                approach = s / cnt as f64;
-            }
-        }
-        NormalOutcome {
-            approach,
-            load: p.iter().sum::<f64>() * area,
-            iterations,
-            residual,
-            converged,
         }
     }
 }
