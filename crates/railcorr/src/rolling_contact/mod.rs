@@ -1811,6 +1811,10 @@ impl ContactSolver {
         Ok(())
     }
 
+    /// FASTSIM (Kalker's simplified theory, steady rolling; Kalker, Vehicle System Dynamics 11,
+    /// 1982, see [`fastsim`]) on the Hertzian ellipse of the problem, or on the one estimated
+    /// from the exact normal solution: pressure (Pa), tractions (Pa), slip (-), shift (m), state and
+    /// frictional work (J/m^2 per metre rolled), with the totals.
     fn solve_fastsim(
         &mut self,
         pb: &ContactProblem,
@@ -1823,34 +1827,7 @@ impl ContactSolver {
         };
         let (a, b, load) = match (pb.ellipse, pb.normal) {
             (Some((a, b)), NormalCondition::Load(nl)) => (a, b, nl),
-            _ => {
-                // the ellipse of the same extent as the contact of the exact normal solution
-                let no = self.normal.solve(
-                    pb.gap,
-                    g.dx * g.dy,
-                    pb.normal,
-                    &self.settings,
-                    &mut out.pressure,
-                    &mut out.displacement_n,
-                );
-                let (mut xmin, mut xmax, mut ymin, mut ymax) =
-                    (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
-                for j in 0..g.ny {
-                    for i in 0..g.nx {
-                        if out.pressure[j * g.nx + i] > 0.0 {
-                            xmin = xmin.min(self.xc[i] - 0.5 * g.dx);
-                            xmax = xmax.max(self.xc[i] + 0.5 * g.dx);
-                            ymin = ymin.min(self.yc[j] - 0.5 * g.dy);
-                            ymax = ymax.max(self.yc[j] + 0.5 * g.dy);
-                        }
-                    }
-                }
-                if no.load <= 0.0 {
-                    return err("fastsim: the normal problem gives no contact".to_string());
-                }
-                out.approach = no.approach;
-                (0.5 * (xmax - xmin), 0.5 * (ymax - ymin), no.load)
-            }
+            _ => self.estimated_ellipse(pb, out)?,
         };
         let coefficients =
             crate::hertz::kalker_coefficients((a / b).clamp(0.1, 10.0), self.material.poisson)
@@ -1917,6 +1894,43 @@ impl ContactSolver {
         out.motion = Some(pb.motion);
         self.totals(out);
         Ok(())
+    }
+
+    /// The semi-axes (a, b) (m) and the load (N) FASTSIM uses when the problem gives no Hertz
+    /// ellipse or prescribes the approach: the ellipse of the same extent as the contact area
+    /// of the exact normal solution, whose pressure (Pa), normal displacement (m) and approach
+    /// (m) are left in `out`.
+    fn estimated_ellipse(
+        &mut self,
+        pb: &ContactProblem,
+        out: &mut ContactSolution,
+    ) -> Result<(f64, f64, f64), ContactError> {
+        let g = self.grid;
+        // the ellipse of the same extent as the contact of the exact normal solution
+        let no = self.normal.solve(
+            pb.gap,
+            g.dx * g.dy,
+            pb.normal,
+            &self.settings,
+            &mut out.pressure,
+            &mut out.displacement_n,
+        );
+        let (mut xmin, mut xmax, mut ymin, mut ymax) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+        for j in 0..g.ny {
+            for i in 0..g.nx {
+                if out.pressure[j * g.nx + i] > 0.0 {
+                    xmin = xmin.min(self.xc[i] - 0.5 * g.dx);
+                    xmax = xmax.max(self.xc[i] + 0.5 * g.dx);
+                    ymin = ymin.min(self.yc[j] - 0.5 * g.dy);
+                    ymax = ymax.max(self.yc[j] + 0.5 * g.dy);
+                }
+            }
+        }
+        if no.load <= 0.0 {
+            return err("fastsim: the normal problem gives no contact".to_string());
+        }
+        out.approach = no.approach;
+        Ok((0.5 * (xmax - xmin), 0.5 * (ymax - ymin), no.load))
     }
 }
 
