@@ -194,14 +194,14 @@ pub struct Convolver {
 
 impl Convolver {
     /// Prepares the FFT of `kernel` (done once per mesh and material), padded to 2 nx x 2 ny
-    /// (the solver path before issue 9).
+    /// (the line Gauss–Seidel path).
     pub fn new(kernel: &Kernel) -> Convolver {
         Convolver::padded(kernel, 2 * kernel.nx, 2 * kernel.ny)
     }
 
     /// As [`Convolver::new`] padded to the smallest sizes >= 2 n - 1 whose prime factors are
     /// 2, 3, 5 and 7 (a prime 2 n - 1 or n, e.g. 82 = 2 x 41, makes the FFT several times
-    /// slower; issue 9).
+    /// slower).
     pub fn fast(kernel: &Kernel) -> Convolver {
         Convolver::padded(
             kernel,
@@ -393,7 +393,7 @@ impl Window {
 
 /// Products `u = A v` of one kernel between sources and targets inside the bounding box of a
 /// set of elements, by the FFT of the box only (see [`WindowedPair`]; the normal problem's
-/// products, issue 9).
+/// products on the CG path).
 pub struct WindowedConv {
     k: Kernel,
     cache: Vec<((usize, usize), Convolver)>,
@@ -453,7 +453,7 @@ pub struct PairConvolver {
     /// The spectra's real parts when the three are real: kernels symmetric about the origin
     /// (A11, A22 even in x and in y, A12 odd in both; not the shifted kernels of the transient
     /// step), whose spectra are real and even, S(-k) = S(k). The product then needs a quarter
-    /// of the multiplications (issue 10).
+    /// of the multiplications.
     real: Option<[Vec<f64>; 3]>,
 }
 
@@ -591,7 +591,7 @@ fn multiply_complex(s: [&[Complex64]; 3], neg: &[usize], buf_t: &mut [Complex64]
 /// elements (the contact area), by one complex FFT pair of the box padded to the next 7-smooth
 /// sizes >= 2 w - 1 instead of the whole grid's: the same linear convolution (exact for
 /// sources and targets in the box, the block-Toeplitz matrix being the same on every window),
-/// on about half the points when the contact covers a third of the potential area (issue 9).
+/// on about half the points when the contact covers a third of the potential area.
 /// The box is widened to the largest one with the same FFT sizes, so that few sizes occur; the
 /// convolvers (spectra of the three kernels' windows) are built once per size and kept.
 pub struct WindowedPair {
@@ -799,7 +799,7 @@ impl RowSpans {
 /// in the source spans (v is taken as zero outside them). Cost: (sources) x (targets), the
 /// innermost loop running along a kernel row (contiguous, vectorised). For the small grids of
 /// the wear loop's patches, where the contact covers a third of the potential area, this is
-/// cheaper than the whole-grid FFT product (issue 9).
+/// cheaper than the whole-grid FFT product.
 pub fn apply_spans(kernel: &Kernel, v: &[f64], out: &mut [f64], src: &RowSpans, tgt: &RowSpans) {
     let (nx, ny) = (kernel.nx, kernel.ny);
     for jt in 0..ny {
@@ -892,7 +892,7 @@ pub fn apply_pair_spans(
 /// targets by the cheaper of the restricted direct product ([`apply_pair_spans`]) and the FFT
 /// pair on the bounding box of the sources and targets ([`WindowedPair`]; the whole grid when
 /// the targets are all of it). The transient step's product of the previous tractions by the
-/// shifted kernels, to the present contact area (issue 10: it was a whole-grid FFT per step).
+/// shifted kernels, to the present contact area (instead of a whole-grid FFT per step).
 pub struct PairOperator {
     k: [Kernel; 3],
     fft: WindowedPair,

@@ -247,7 +247,7 @@ pub enum Method {
     Fastsim,
 }
 
-/// Which algorithms solve the Kalker problems (issue 9).
+/// Which algorithms solve the Kalker problems.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum SolverPath {
     /// Polonsky–Keer CG for the normal problem with FFT products at any grid size (when the
@@ -255,7 +255,7 @@ pub enum SolverPath {
     /// active-set Newton-CG of [`tangential_cg`] on FFT products; steady rolling: line
     /// Gauss–Seidel (its matrix is not symmetric).
     ConjugateGradient,
-    /// The path before issue 9, kept as the same-run baseline: FFT products only on grids of
+    /// The earlier path, kept as the same-run baseline: FFT products only on grids of
     /// at least `fft_threshold` elements, line Gauss–Seidel for every tangential problem.
     LineGaussSeidel,
 }
@@ -275,7 +275,7 @@ pub struct Settings {
     /// Compute the displacement differences u_x, u_y of the solution (4 extra products), and,
     /// on the CG path, the normal displacement and the deformed distance on the whole grid;
     /// false: those two only on the normal problem's targets (the contact area and the
-    /// elements below the approach), NaN elsewhere (the wear loop reads neither, issue 10).
+    /// elements below the approach), NaN elsewhere (the wear loop reads neither).
     pub displacements: bool,
     /// Refuse a contact that reaches the edge of the potential contact area.
     pub check_edges: bool,
@@ -308,7 +308,7 @@ pub struct Settings {
     pub solver: SolverPath,
     /// CG path, transient steps: start from the linear extrapolation in time `2 p' - p''` of
     /// the previous two steps' pressures and tractions (when `previous` is the last solution
-    /// this solver produced, and the one before it is known) instead of `p'` (issue 9: the
+    /// this solver produced, and the one before it is known) instead of `p'` (the
     /// wear loop's gap changes smoothly from step to step, and the extrapolation leaves a
     /// second-order error). Only the start of the iterations changes, not the solution.
     pub extrapolate: bool,
@@ -316,8 +316,8 @@ pub struct Settings {
     /// multiply-adds of the restricted direct product (-); each product (normal, tangential,
     /// the transient shift) takes the cheaper of the two by this estimate. Only the speed
     /// changes, not the solution (beyond the order of the sums). Default 1, measured on the
-    /// wear loop's steps (issue 10, docs/performance.md "The switch between direct and FFT
-    /// products"): 10, the estimate of issue 9, kept the direct product on patches of ~110
+    /// wear loop's steps (docs/performance.md "The switch between direct and FFT
+    /// products"): 10, the first estimate, kept the direct product on patches of ~110
     /// elements where the FFT on their bounding box is twice as fast.
     pub fft_cost: f64,
 }
@@ -832,7 +832,7 @@ pub struct ContactSolver {
     /// Transient: A(rolling_step), with the step it was built for.
     shifted: Option<(f64, TangentialOps)>,
     /// CG path, transient: A(rolling_step) as one pair operator, the row spans of the
-    /// previous tractions and of the whole grid, and its output (issue 9).
+    /// previous tractions and of the whole grid, and its output.
     shifted_pair: Option<(f64, PairOperator)>,
     src_prev: RowSpans,
     all_rows: RowSpans,

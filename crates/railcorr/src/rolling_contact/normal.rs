@@ -71,7 +71,7 @@ pub struct NormalOutcome {
 /// Solves for `p` (in: the initial guess, >= 0; out: the pressure, Pa) given the gap `pb.h`
 /// (m), element area `pb.area` (m^2); `u` receives the normal displacement difference A33 p
 /// (m).
-/// `incremental`: one product per iteration instead of two (issue 9): `u = A p` is carried
+/// `incremental`: one product per iteration instead of two: `u = A p` is carried
 /// as `u - tau A t` plus the direct product of the few elements the projection clamped or
 /// let in, recomputed in full every 8 iterations against the drift of round-off.
 pub fn solve_normal(
@@ -314,7 +314,7 @@ fn mean_approach(p: &[f64], u: &[f64], h: &[f64]) -> Option<f64> {
     (c > 0).then(|| s / c as f64)
 }
 
-/// The normal solver of the new path (issue 9): Vollebregt's NORM-CG in its essentials
+/// The normal solver of the CG path: Vollebregt's NORM-CG in its essentials
 /// (J. Comput. Phys. 257, 2014: conjugate gradients on the contact area with the FFT-based
 /// approximate inverse as preconditioner, Polak–Ribière+ conjugation, the active set updated
 /// from the signs of the pressure and of the deformed distance; CONTACT's `normcg`,
@@ -332,7 +332,7 @@ pub struct NormalPcg {
     m: Kernel,
     /// Whole-grid FFT product (the final displacements).
     fa: Convolver,
-    /// FFT products of A and M on the bounding box of the targets (issue 9).
+    /// FFT products of A and M on the bounding box of the targets.
     wa: WindowedConv,
     wm: WindowedConv,
     /// FFT product cost per point and log2(points) in multiply-adds of the direct product.

@@ -562,9 +562,8 @@ pub struct CoulombOutcome {
 /// makes it flip between the two (its stick traction lies between f' p3 and f p3: stuck it
 /// exceeds nothing, slipping it has no reason to slip), so the sweeps never settle. As in
 /// Kalker's treatment (the traction bound is a datum of the variational inequality, Kalker 1990
-/// §5; the section number is from the brief, not checked) the bounds are therefore held
-/// during the inner solve [`solve_tangential`]; an
-/// outer loop sets them from the element states, starting from the incoming states (the
+/// Ch. 5, section not verified) the bounds are therefore held during the inner solve
+/// [`solve_tangential`]; an outer loop sets them from the element states, starting from the incoming states (the
 /// previous time step's: the memory of slip), and repeats until the stick/slip partition no
 /// longer changes. A sticking element starts to slip when its traction would exceed `f p3`
 /// and then carries `f' p3`; a slipping one re-adheres only when its stick traction falls

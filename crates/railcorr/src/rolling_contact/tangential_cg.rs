@@ -1,5 +1,5 @@
 //! The tangential problem of transient rolling and shifts by an active-set Newton method with
-//! conjugate gradients on FFT products (issue 9).
+//! conjugate gradients on FFT products.
 //!
 //! For transient rolling and shifts the tangential matrix `A = A(0)` is symmetric positive
 //! definite, and the problem of [`super::tangential`] (`S = b + A p = 0` in stick,
@@ -114,7 +114,7 @@ pub struct CgWorkspace {
     wx: Vec<f64>,
     wy: Vec<f64>,
     /// The elements in contact (pn > 0) of the present solve: the loops of the iterations
-    /// run over them only (a third or less of the wear loop's grids, issue 10).
+    /// run over them only (a third or less of the wear loop's grids).
     active: Vec<usize>,
 }
 

@@ -564,7 +564,7 @@ fn kinetic_friction_limit_is_reported() {
 
 /// Linear steady-rolling coefficients (C11, C22, C23) on an n x n grid of dx = span_x a / n,
 /// dy = span_y b / n centred on the Hertz contact of (a, b), c = sqrt(ab), N = 56 kN, with
-/// the spin's rigid slip evaluated at `spin_offset` (issue 9's case).
+/// the spin's rigid slip evaluated at `spin_offset`.
 fn linear_coefficients(a_over_b: f64, n: usize, span: f64, spin_offset: f64) -> [f64; 3] {
     let c: f64 = 6e-3;
     let (a, b) = (c * a_over_b.sqrt(), c / a_over_b.sqrt());
@@ -663,7 +663,7 @@ fn spin_coefficient_against_kalkers_table() {
 
 #[test]
 fn wear_loop_sequence_is_the_same_on_both_paths_and_warm_starts() {
-    // The wear loop's kind of transient sequence (issue 9): a Hertzian gap plus a corrugation
+    // The wear loop's kind of transient sequence: a Hertzian gap plus a corrugation
     // that moves back by the rolling step at every step, spin, partial slip. The new path
     // (preconditioned CG), with and without the extrapolated warm start, must give the old
     // path's solution (line Gauss-Seidel) at every step to the tolerance: forces to 1e-7 f N
