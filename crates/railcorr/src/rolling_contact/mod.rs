@@ -747,6 +747,7 @@ struct Passes {
 }
 
 impl Passes {
+    /// No iteration yet; the coupling counts as converged when there is none (K = 0).
     fn new(coupled: bool) -> Self {
         Passes {
             outer: 0,
@@ -762,11 +763,15 @@ impl Passes {
             residual_coupling: 0.0,
         }
     }
+    /// Adds one normal solve: its iterations, and its residual (relative L1 change of the
+    /// pressure, -) and convergence as the last ones.
     fn add_normal(&mut self, no: &NormalOutcome) {
         self.normal += no.iterations;
         self.converged_normal = no.converged;
         self.residual_normal = no.residual;
     }
+    /// Adds one tangential solve (with its outer loop on the stick/slip partition): sweeps or
+    /// products, partition iterations, and the last changes, residual and convergence.
     fn add_tangential(&mut self, co: &CoulombOutcome) {
         self.tangential += co.tangential.iterations;
         self.friction += co.iterations;
@@ -774,6 +779,7 @@ impl Passes {
         self.converged_tangential = co.converged;
         self.residual_tangential = co.tangential.residual;
     }
+    /// Writes the counts, residuals and convergence of the step into the solution.
     fn record(&self, out: &mut ContactSolution) {
         out.iterations_normal = self.normal;
         out.residual_normal = self.residual_normal;
