@@ -1,5 +1,5 @@
 //! The tangential problem of transient rolling and shifts by an active-set Newton method with
-//! conjugate gradients on FFT products (issue 9).
+//! conjugate gradients on FFT products.
 //!
 //! For transient rolling and shifts the tangential matrix `A = A(0)` is symmetric positive
 //! definite, and the problem of [`super::tangential`] (`S = b + A p = 0` in stick,
@@ -23,7 +23,7 @@
 //! not a copy of CONTACT's (whose TangCG source we did not follow).
 
 use super::influence::{apply_pair_spans, approximate_inverse, Kernel, RowSpans, WindowedPair};
-use super::tangential::{TangentialOutcome, OUTSIDE, SLIP, STICK};
+use super::tangential::{Bounds, Stop, TangentialOutcome, Tractions, OUTSIDE, SLIP, STICK};
 
 /// The products of the CG solver: `A(0)` and its FFT-based approximate inverse `M`
 /// ([`approximate_inverse`], Vollebregt 2014, here of the 2 x 2 symbol), each restricted to the
@@ -82,7 +82,7 @@ impl TangentialOperator {
         // the direct pair product costs three kernels' multiply-adds per source and target
         if 1.5 * nc * nc <= self.fft_cost {
             let k = if precond { &self.m } else { &self.a };
-            apply_pair_spans(&k[0], &k[1], &k[2], vx, vy, ux, uy, &self.c, &self.c);
+            apply_pair_spans([&k[0], &k[1], &k[2]], [vx, vy], [ux, uy], &self.c, &self.c);
         } else {
             let conv = if precond { &mut self.fm } else { &mut self.fa };
             conv.apply(vx, vy, ux, uy);
@@ -114,7 +114,7 @@ pub struct CgWorkspace {
     wx: Vec<f64>,
     wy: Vec<f64>,
     /// The elements in contact (pn > 0) of the present solve: the loops of the iterations
-    /// run over them only (a third or less of the wear loop's grids, issue 10).
+    /// run over them only (a third or less of the wear loop's grids).
     active: Vec<usize>,
 }
 
@@ -142,20 +142,27 @@ impl CgWorkspace {
     }
 }
 
-/// Applies the tangent-space operator `M v = P A v + mu v` (slip: along t only).
-#[allow(clippy::too_many_arguments)]
-fn apply_m(
-    op: &mut TangentialOperator,
-    active: &[usize],
-    state: &[u8],
-    tx: &[f64],
-    ty: &[f64],
-    mu: &[f64],
-    vx: &[f64],
-    vy: &[f64],
-    outx: &mut [f64],
-    outy: &mut [f64],
-) {
+/// The tangent space of one Newton step: the contact elements, their states, the tangent
+/// (tx, ty) of the circle of each slip element (-) and its multiplier mu (m/Pa).
+struct Tangent<'a> {
+    active: &'a [usize],
+    state: &'a [u8],
+    tx: &'a [f64],
+    ty: &'a [f64],
+    mu: &'a [f64],
+}
+
+/// Applies the tangent-space operator `M v = P A v + mu v` (slip: along t only), `v = [vx,
+/// vy]`, `out = [outx, outy]`.
+fn apply_m(op: &mut TangentialOperator, tan: &Tangent, v: [&[f64]; 2], out: [&mut [f64]; 2]) {
+    let Tangent {
+        active,
+        state,
+        tx,
+        ty,
+        mu,
+    } = *tan;
+    let ([vx, vy], [outx, outy]) = (v, out);
     op.apply(vx, vy, outx, outy);
     // outside the contact area `out` is not read (v is zero there: see solve_tangential_cg)
     for &e in active {
@@ -171,22 +178,23 @@ fn apply_m(
 /// FFT-based one of the 2 x 2 symbol), P the projection of the slip elements onto their
 /// circle's tangent, S = 1 on stick elements and `sqrt(a_t / (a_t + mu))` on slip elements
 /// (`a_t` the tangential diagonal of A: the scaling accounts for the curvature term mu that M
-/// does not see). Symmetric, and positive definite on the tangent space.
-#[allow(clippy::too_many_arguments)]
+/// does not see). Symmetric, and positive definite on the tangent space. `r = [rx, ry]`,
+/// `z = [zx, zy]`, `w = [wx, wy]` (scratch).
 fn precondition(
     op: &mut TangentialOperator,
-    active: &[usize],
-    state: &[u8],
-    tx: &[f64],
-    ty: &[f64],
-    mu: &[f64],
-    rx: &[f64],
-    ry: &[f64],
-    zx: &mut [f64],
-    zy: &mut [f64],
-    wx: &mut [f64],
-    wy: &mut [f64],
+    tan: &Tangent,
+    r: [&[f64]; 2],
+    z: [&mut [f64]; 2],
+    w: [&mut [f64]; 2],
 ) {
+    let Tangent {
+        active,
+        state,
+        tx,
+        ty,
+        mu,
+    } = *tan;
+    let ([rx, ry], [zx, zy], [wx, wy]) = (r, z, w);
     let d = op.d;
     let scale = |e: usize| {
         let at = d[0] * tx[e] * tx[e] + d[1] * ty[e] * ty[e];
@@ -214,32 +222,162 @@ fn precondition(
     }
 }
 
-/// Solves the tangential problem with fixed bounds `bound` (Pa). `bx, by` (m) is the part of
-/// the slip independent of the present tractions; on return `sx, sy` hold the slip
-/// `b + A p` of the solution. `d` is the diagonal (A11(0), A22(0)) (m/Pa); other arguments as
-/// [`super::tangential::solve_tangential`].
-#[allow(clippy::too_many_arguments)]
-pub fn solve_tangential_cg(
-    op: &mut TangentialOperator,
-    pn: &[f64],
-    bound: &[f64],
-    mu_scale: f64,
-    bx: &[f64],
-    by: &[f64],
-    px: &mut [f64],
-    py: &mut [f64],
-    sx: &mut [f64],
-    sy: &mut [f64],
-    state: &mut [u8],
-    ws: &mut CgWorkspace,
-    tol: f64,
-    max_iter: usize,
-) -> TangentialOutcome {
+impl CgWorkspace {
+    /// The residual of the Newton system on the tangent space at the present tractions `p`
+    /// (Pa) and slip `s` (m), `ps = [px, py, sx, sy]`: in stick `r = -S` (m), in slip the
+    /// tangential part of -S along the circle's tangent t with the multiplier mu = -(S . n)/g
+    /// (m/Pa), with its Jacobi-preconditioned `z` and a zero Newton step `e`. `d` is the
+    /// diagonal (A11(0), A22(0)) (m/Pa). Returns `|r|^2` (m^2).
+    fn newton_residual(
+        &mut self,
+        state: &[u8],
+        bound: &[f64],
+        ps: [&[f64]; 4],
+        d: [f64; 2],
+    ) -> f64 {
+        let [px, py, sx, sy] = ps;
+        let CgWorkspace {
+            rx,
+            ry,
+            zx,
+            zy,
+            ex,
+            ey,
+            tx,
+            ty,
+            mu,
+            active,
+            ..
+        } = self;
+        let active = &active[..];
+        let mut rr0 = 0.0;
+        for &e in active {
+            ex[e] = 0.0;
+            ey[e] = 0.0;
+            match state[e] {
+                STICK => {
+                    rx[e] = -sx[e];
+                    ry[e] = -sy[e];
+                    zx[e] = rx[e] / d[0];
+                    zy[e] = ry[e] / d[1];
+                }
+                SLIP => {
+                    let g = bound[e];
+                    let (nx, ny) = (px[e] / g, py[e] / g);
+                    tx[e] = -ny;
+                    ty[e] = nx;
+                    // S = -mu p: mu = -(S . n)/g, >= 0 here (the partition update before
+                    // turned the slip elements with a negative multiplier to stick)
+                    mu[e] = (-(sx[e] * nx + sy[e] * ny) / g).max(0.0);
+                    let w = -(sx[e] * tx[e] + sy[e] * ty[e]);
+                    rx[e] = w * tx[e];
+                    ry[e] = w * ty[e];
+                    let diag = d[0] * tx[e] * tx[e] + d[1] * ty[e] * ty[e] + mu[e];
+                    zx[e] = rx[e] / diag;
+                    zy[e] = ry[e] / diag;
+                }
+                _ => {
+                    rx[e] = 0.0;
+                    ry[e] = 0.0;
+                    zx[e] = 0.0;
+                    zy[e] = 0.0;
+                }
+            }
+            rr0 += rx[e] * rx[e] + ry[e] * ry[e];
+        }
+        rr0
+    }
+
+    /// The Newton step `e` (Pa) on the tangent space: preconditioned CG on `M e = r`
+    /// ([`apply_m`], [`precondition`]) from the residual of [`CgWorkspace::newton_residual`]
+    /// (`rr0 = |r|^2`, m^2) until `|r|^2 <= target`, 200 iterations, or `products` (the count
+    /// of operator products, updated) reaches `max_iter`.
+    fn newton_direction(
+        &mut self,
+        op: &mut TangentialOperator,
+        state: &[u8],
+        rr0: f64,
+        target: f64,
+        products: &mut usize,
+        max_iter: usize,
+    ) {
+        let CgWorkspace {
+            rx,
+            ry,
+            zx,
+            zy,
+            dx,
+            dy,
+            qx,
+            qy,
+            ex,
+            ey,
+            tx,
+            ty,
+            mu,
+            wx,
+            wy,
+            active,
+        } = self;
+        let active = &active[..];
+        let tan = Tangent {
+            active,
+            state,
+            tx,
+            ty,
+            mu,
+        };
+        precondition(op, &tan, [rx, ry], [zx, zy], [wx, wy]);
+        *products += 1;
+        let mut rz = 0.0;
+        for &e in active {
+            rz += rx[e] * zx[e] + ry[e] * zy[e];
+            dx[e] = zx[e];
+            dy[e] = zy[e];
+        }
+        let mut rr = rr0;
+        let mut inner = 0usize;
+        while rr > target && *products < max_iter && inner < 200 {
+            inner += 1;
+            apply_m(op, &tan, [dx, dy], [qx, qy]);
+            *products += 1;
+            let dq: f64 = active.iter().map(|&e| dx[e] * qx[e] + dy[e] * qy[e]).sum();
+            if dq <= 0.0 {
+                break;
+            }
+            let alpha = rz / dq;
+            let (mut rz_new, mut rr_new) = (0.0, 0.0);
+            for &e in active {
+                ex[e] += alpha * dx[e];
+                ey[e] += alpha * dy[e];
+                rx[e] -= alpha * qx[e];
+                ry[e] -= alpha * qy[e];
+                rr_new += rx[e] * rx[e] + ry[e] * ry[e];
+            }
+            if rr_new <= target {
+                break;
+            }
+            precondition(op, &tan, [rx, ry], [zx, zy], [wx, wy]);
+            *products += 1;
+            for &e in active {
+                rz_new += rx[e] * zx[e] + ry[e] * zy[e];
+            }
+            let beta = rz_new / rz;
+            rz = rz_new;
+            rr = rr_new;
+            for &e in active {
+                dx[e] = zx[e] + beta * dx[e];
+                dy[e] = zy[e] + beta * dy[e];
+            }
+        }
+    }
+}
+
+/// The warm start onto the bounds (Pa): tractions outside the contact 0 (state OUTSIDE), a
+/// new contact element in stick, a traction beyond its bound onto it (slip), a slip element
+/// inside its bound out onto it (or stick at zero traction).
+fn onto_bounds(pn: &[f64], bound: &[f64], px: &mut [f64], py: &mut [f64], state: &mut [u8]) {
     let n = pn.len();
-    let d = op.d;
-    op.set_area(pn);
-    let pmax = pn.iter().cloned().fold(0.0, f64::max);
-    let scale = mu_scale * pmax;
     for e in 0..n {
         if pn[e] <= 0.0 {
             state[e] = OUTSIDE;
@@ -266,6 +404,105 @@ pub fn solve_tangential_cg(
             }
         }
     }
+}
+
+/// The Newton step `e = [ex, ey]` (Pa) taken from `p = [px, py]`, and the tractions back onto
+/// the circles of their bounds (Pa) where they slip or go beyond it (a stick element beyond
+/// its bound starts to slip). Returns the number of elements that started to slip.
+fn step_onto_circles(
+    active: &[usize],
+    bound: &[f64],
+    e: [&[f64]; 2],
+    p: [&mut [f64]; 2],
+    state: &mut [u8],
+) -> usize {
+    let ([ex, ey], [px, py]) = (e, p);
+    let mut changed = 0usize;
+    for &e in active {
+        let (mut ux, mut uy) = (px[e] + ex[e], py[e] + ey[e]);
+        let t = ux.hypot(uy);
+        let g = bound[e];
+        if state[e] == SLIP || t > g * (1.0 + 1e-12) {
+            if state[e] == STICK {
+                state[e] = SLIP;
+                changed += 1;
+            }
+            if t > 0.0 {
+                ux *= g / t;
+                uy *= g / t;
+            }
+        }
+        px[e] = ux;
+        py[e] = uy;
+    }
+    changed
+}
+
+/// The traction-equivalent residual (Pa) of the iterate `ps = [px, py, sx, sy]` (Pa, m) and
+/// the number of slip elements whose multiplier has turned negative; `d` the diagonal
+/// (A11(0), A22(0)) (m/Pa).
+fn iterate_residual(
+    active: &[usize],
+    state: &[u8],
+    bound: &[f64],
+    ps: [&[f64]; 4],
+    d: [f64; 2],
+) -> (f64, usize) {
+    let [px, py, sx, sy] = ps;
+    // the traction-equivalent residual of the new iterate: the change a Gauss-Seidel
+    // update of each element alone would make (|S|/d in stick, the tangential part of S
+    // over its diagonal in slip), the measure of the line solver; a slip element whose
+    // multiplier has turned negative would stick: not converged
+    let mut rmax: f64 = 0.0;
+    let mut flips = 0usize;
+    for &e in active {
+        match state[e] {
+            STICK => {
+                rmax = rmax.max((sx[e] / d[0]).abs()).max((sy[e] / d[1]).abs());
+            }
+            SLIP => {
+                let g = bound[e];
+                let (nx, ny) = (px[e] / g, py[e] / g);
+                let st = -(sx[e] * -ny + sy[e] * nx);
+                let diag = d[0] * ny * ny + d[1] * nx * nx;
+                rmax = rmax.max((st / diag).abs());
+                if sx[e] * nx + sy[e] * ny > 0.0 {
+                    flips += 1;
+                }
+            }
+            _ => {}
+        }
+    }
+    (rmax, flips)
+}
+
+/// Solves the tangential problem with fixed bounds `b.bound` (Pa). `base = [bx, by]` (m) is
+/// the part of the slip independent of the present tractions; on return `t.sx, t.sy` hold the
+/// slip `b + A p` of the solution. `d` is the diagonal (A11(0), A22(0)) (m/Pa); other
+/// arguments as [`super::tangential::solve_tangential`].
+pub fn solve_tangential_cg(
+    op: &mut TangentialOperator,
+    b: &Bounds,
+    base: [&[f64]; 2],
+    t: &mut Tractions,
+    state: &mut [u8],
+    ws: &mut CgWorkspace,
+    stop: Stop,
+) -> TangentialOutcome {
+    let Bounds {
+        pn,
+        bound,
+        mu_scale,
+    } = *b;
+    let [bx, by] = base;
+    let (px, py, sx, sy) = (&mut *t.px, &mut *t.py, &mut *t.sx, &mut *t.sy);
+    let Stop { tol, max_iter } = stop;
+    let n = pn.len();
+    let d = op.d;
+    op.set_area(pn);
+    let pmax = pn.iter().cloned().fold(0.0, f64::max);
+    let scale = mu_scale * pmax;
+    onto_bounds(pn, bound, px, py, state);
     // the contact elements; every vector that enters a product is zero elsewhere (set here
     // once, the iterations then write on the contact elements only)
     ws.active.clear();
@@ -311,149 +548,16 @@ pub fn solve_tangential_cg(
             }
         }
         // ---- the Newton system on the tangent space ----
-        let CgWorkspace {
-            rx,
-            ry,
-            zx,
-            zy,
-            dx,
-            dy,
-            qx,
-            qy,
-            ex,
-            ey,
-            tx,
-            ty,
-            mu,
-            wx,
-            wy,
-            active,
-        } = &mut *ws;
-        let active = &active[..];
-        let mut rr0 = 0.0;
-        let mut rz = 0.0;
-        for &e in active {
-            ex[e] = 0.0;
-            ey[e] = 0.0;
-            match state[e] {
-                STICK => {
-                    rx[e] = -sx[e];
-                    ry[e] = -sy[e];
-                    zx[e] = rx[e] / d[0];
-                    zy[e] = ry[e] / d[1];
-                }
-                SLIP => {
-                    let g = bound[e];
-                    let (nx, ny) = (px[e] / g, py[e] / g);
-                    tx[e] = -ny;
-                    ty[e] = nx;
-                    // S = -mu p: mu = -(S . n)/g, >= 0 here (checked above)
-                    mu[e] = (-(sx[e] * nx + sy[e] * ny) / g).max(0.0);
-                    let w = -(sx[e] * tx[e] + sy[e] * ty[e]);
-                    rx[e] = w * tx[e];
-                    ry[e] = w * ty[e];
-                    let diag = d[0] * tx[e] * tx[e] + d[1] * ty[e] * ty[e] + mu[e];
-                    zx[e] = rx[e] / diag;
-                    zy[e] = ry[e] / diag;
-                }
-                _ => {
-                    rx[e] = 0.0;
-                    ry[e] = 0.0;
-                    zx[e] = 0.0;
-                    zy[e] = 0.0;
-                }
-            }
-            rr0 += rx[e] * rx[e] + ry[e] * ry[e];
-        }
-        precondition(op, active, state, tx, ty, mu, rx, ry, zx, zy, wx, wy);
-        products += 1;
-        for &e in active {
-            rz += rx[e] * zx[e] + ry[e] * zy[e];
-            dx[e] = zx[e];
-            dy[e] = zy[e];
-        }
+        let rr0 = ws.newton_residual(state, bound, [px, py, sx, sy], d);
         // inner CG (inexact Newton): to 1e-2 of the initial residual, or to a
         // traction-equivalent residual below half the tolerance, whichever comes first
         let target = (1e-4 * rr0).max((0.5 * tol * scale * d[0].min(d[1])).powi(2));
-        let mut rr = rr0;
-        let mut inner = 0usize;
-        while rr > target && products < max_iter && inner < 200 {
-            inner += 1;
-            apply_m(op, active, state, tx, ty, mu, dx, dy, qx, qy);
-            products += 1;
-            let dq: f64 = active.iter().map(|&e| dx[e] * qx[e] + dy[e] * qy[e]).sum();
-            if dq <= 0.0 {
-                break;
-            }
-            let alpha = rz / dq;
-            let (mut rz_new, mut rr_new) = (0.0, 0.0);
-            for &e in active {
-                ex[e] += alpha * dx[e];
-                ey[e] += alpha * dy[e];
-                rx[e] -= alpha * qx[e];
-                ry[e] -= alpha * qy[e];
-                rr_new += rx[e] * rx[e] + ry[e] * ry[e];
-            }
-            if rr_new <= target {
-                break;
-            }
-            precondition(op, active, state, tx, ty, mu, rx, ry, zx, zy, wx, wy);
-            products += 1;
-            for &e in active {
-                rz_new += rx[e] * zx[e] + ry[e] * zy[e];
-            }
-            let beta = rz_new / rz;
-            rz = rz_new;
-            rr = rr_new;
-            for &e in active {
-                dx[e] = zx[e] + beta * dx[e];
-                dy[e] = zy[e] + beta * dy[e];
-            }
-        }
+        ws.newton_direction(op, state, rr0, target, &mut products, max_iter);
         // ---- the step, back onto the circles, new slip elements ----
-        for &e in active {
-            let (mut ux, mut uy) = (px[e] + ex[e], py[e] + ey[e]);
-            let t = ux.hypot(uy);
-            let g = bound[e];
-            if state[e] == SLIP || t > g * (1.0 + 1e-12) {
-                if state[e] == STICK {
-                    state[e] = SLIP;
-                    changed += 1;
-                }
-                if t > 0.0 {
-                    ux *= g / t;
-                    uy *= g / t;
-                }
-            }
-            px[e] = ux;
-            py[e] = uy;
-        }
+        changed += step_onto_circles(&ws.active, bound, [&ws.ex, &ws.ey], [px, py], state);
         slip_of(op, px, py, sx, sy);
         products += 1;
-        // the traction-equivalent residual of the new iterate: the change a Gauss-Seidel
-        // update of each element alone would make (|S|/d in stick, the tangential part of S
-        // over its diagonal in slip), the measure of the line solver; a slip element whose
-        // multiplier has turned negative would stick: not converged
-        let mut rmax: f64 = 0.0;
-        let mut flips = 0usize;
-        for &e in active {
-            match state[e] {
-                STICK => {
-                    rmax = rmax.max((sx[e] / d[0]).abs()).max((sy[e] / d[1]).abs());
-                }
-                SLIP => {
-                    let g = bound[e];
-                    let (nx, ny) = (px[e] / g, py[e] / g);
-                    let st = -(sx[e] * -ny + sy[e] * nx);
-                    let diag = d[0] * ny * ny + d[1] * nx * nx;
-                    rmax = rmax.max((st / diag).abs());
-                    if sx[e] * nx + sy[e] * ny > 0.0 {
-                        flips += 1;
-                    }
-                }
-                _ => {}
-            }
-        }
+        let (rmax, flips) = iterate_residual(&ws.active, state, bound, [px, py, sx, sy], d);
         residual = rmax / scale;
         if residual < tol && changed == 0 && flips == 0 {
             converged = true;
