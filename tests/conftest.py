@@ -3,6 +3,7 @@
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 sys.path.insert(0, str(Path(__file__).parent))
@@ -54,3 +55,21 @@ def paper_case_passage():
     import railcorr
 
     return railcorr.run("jin2006", start=98.9, end=99.3, table=(12e-3, 61, 20e-3, 5))
+
+
+def wear_fields(nx: int, ny: int, nk: int, **given) -> dict:
+    """A stand-in for the wear part of the engine's passage dict, built from the engine's own
+    declaration (``railcorr._core.wear_outputs()``): every declared field, of its declared
+    shape, zero unless `given` (a given name that the engine does not declare is an error)."""
+    from railcorr import _core
+
+    sizes = {"wheel": 4, "rail": 2, "patch": 2, "x": nx, "y": ny, "zone_x": nk}
+    out = {}
+    declared = {o["name"]: o for o in _core.wear_outputs()}
+    unknown = set(given) - set(declared)
+    assert not unknown, f"not declared by the engine: {sorted(unknown)}"
+    for name, o in declared.items():
+        shape = tuple(sizes[d] for d in o["dims"])
+        v = given.get(name)
+        out[name] = np.zeros(shape) if v is None else np.broadcast_to(v, shape).copy()
+    return out

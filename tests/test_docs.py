@@ -1,10 +1,10 @@
 """Tables generated from the engine's declarations must stay equal to the docs that carry them:
-the parameter table of docs/model.md (the scenario schema) and the variables of a passage in
-docs/user-guide.md (the engine's output declaration)."""
+the parameter table of docs/model.md (the scenario schema), the variables of a passage and of
+an evolution's wear in docs/user-guide.md (the engine's output declarations)."""
 
 from pathlib import Path
 
-from railcorr.docs import parameter_table, variables_table
+from railcorr.docs import parameter_table, variables_table, wear_variables_table
 
 MODEL = Path(__file__).parents[1] / "docs" / "model.md"
 GUIDE = Path(__file__).parents[1] / "docs" / "user-guide.md"
@@ -27,11 +27,20 @@ def test_variables_table_in_the_user_guide_is_current():
     assert table == variables_table(), hint
 
 
+def test_wear_variables_table_in_the_user_guide_is_current():
+    text = GUIDE.read_text()
+    begin, end = "<!-- evolution-variables:begin -->\n", "<!-- evolution-variables:end -->"
+    assert begin in text and end in text
+    table = text.split(begin, 1)[1].split(end, 1)[0]
+    hint = "run: python -m railcorr.docs wear-variables, paste into docs/user-guide.md"
+    assert table == wear_variables_table(), hint
+
+
 def test_every_variable_of_an_evolution_is_in_the_user_guide():
     from railcorr.evolution import PER_PASSAGE
 
     text = GUIDE.read_text()
-    begin, end = "<!-- evolution-variables:begin -->\n", "<!-- evolution-variables:end -->"
-    block = text.split(begin, 1)[1].split(end, 1)[0]
+    at = text.index("<!-- evolution-variables:begin -->")
+    block = text[at : text.index("## railcorr plot", at)]
     for v in (*PER_PASSAGE, "wheelset_distance", "rail_initial_depth"):
         assert f"`{v}`" in block, v

@@ -14,7 +14,7 @@ import pytest
 import railcorr
 import typer
 import xarray as xr
-from conftest import SMALL_TABLE, near_wear_zone
+from conftest import SMALL_TABLE, near_wear_zone, wear_fields
 from railcorr import _core, checkpoint
 from railcorr.commands.run import run_command
 from railcorr.errors import RailcorrError
@@ -79,18 +79,21 @@ class StandIn:
             reused=False,
             wear_x=x,
             wear_y=y,
-            wear_depth=wear,
-            rail_profile_change=wear[:2] * k,
             zone_step_x=np.linspace(2.55, 2.75, nk),
-            zone_time=z,
-            zone_normal_load=z * 5e4,
-            zone_creepage=np.zeros((4, 2, nk, 3)),
-            zone_rail_position=z * 0,
-            stick_area=z * 1e-5,
-            slip_area=z * 2e-5,
-            contact_area=z * 3e-5,
-            frictional_work=z * 0.1,
-            wear_mass=np.array([1e-6, 2e-6]),
+            **wear_fields(
+                x.size,
+                y.size,
+                nk,
+                wear_depth=wear,
+                rail_profile_change=wear[:2] * k,
+                zone_time=z,
+                zone_patch_normal_load=z * 5e4,
+                patch_stick_area=z * 1e-5,
+                patch_slip_area=z * 2e-5,
+                patch_contact_area=z * 3e-5,
+                patch_frictional_work=z * 0.1,
+                wear_mass=np.array([1e-6, 2e-6]),
+            ),
             wear_seconds=0.0,
             max_depth_change=float(wear.max()),
         )

@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 import railcorr
 import xarray as xr
+from conftest import wear_fields
 from railcorr import evolution, plots
 from railcorr.errors import RailcorrError
 from railcorr.results import write_netcdf
@@ -62,18 +63,20 @@ def _passage(sc, k: int, wz0: float, wz1: float) -> xr.Dataset:
         "passages_per_step": 1,
         "wear_x": x,
         "wear_y": y,
-        "wear_depth": wear,
-        "rail_profile_change": np.stack(acc) * k,
         "zone_step_x": zx,
-        "zone_time": np.zeros((4, 2, nk)),
-        "zone_normal_load": patch / 1e-5 * 56e3,
-        "zone_creepage": np.zeros((4, 2, nk, 3)),
-        "zone_rail_position": np.zeros((4, 2, nk)),
-        "stick_area": patch * 0.3,
-        "slip_area": patch * 0.7,
-        "contact_area": patch,
-        "frictional_work": patch * 2.0,
-        "wear_mass": np.array([1e-4, 5e-5]),
+        **wear_fields(
+            x.size,
+            y.size,
+            nk,
+            wear_depth=wear,
+            rail_profile_change=np.stack(acc) * k,
+            zone_patch_normal_load=patch / 1e-5 * 56e3,
+            patch_stick_area=patch * 0.3,
+            patch_slip_area=patch * 0.7,
+            patch_contact_area=patch,
+            patch_frictional_work=patch * 2.0,
+            wear_mass=np.array([1e-4, 5e-5]),
+        ),
         "wear_seconds": 0.5,
     }
     return evolution.add_wear(ds, r)

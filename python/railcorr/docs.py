@@ -52,10 +52,30 @@ def variables_table() -> str:
     return "\n".join(lines) + "\n"
 
 
+def wear_variables_table() -> str:
+    """Every field of an evolution's wear as the engine declares it (``wear_outputs``): name,
+    dims (with ``passage`` for a field kept per passage), unit, description; a per-patch field's
+    sum over the wheel's patches on the row after it."""
+    from railcorr.evolution import wear_outputs
+
+    lines = ["| variable | dims | unit | what it is |", "| --- | --- | --- | --- |"]
+    for o in wear_outputs():
+        dims = ["passage", *o["dims"]] if o["per_passage"] else list(o["dims"])
+        rows = [(o["name"], dims, o["description"])]
+        if o["patch_sum"]:
+            rows.append((o["patch_sum"][0], [d for d in dims if d != "patch"], o["patch_sum"][1]))
+        for name, d, desc in rows:
+            desc = desc.replace("|", "\\|")
+            lines.append(f"| `{name}` | {', '.join(d)} | {o['unit']} | {desc} |")
+    return "\n".join(lines) + "\n"
+
+
 if __name__ == "__main__":
     import sys
 
     if sys.argv[1:] == ["variables"]:
         print(variables_table(), end="")
+    elif sys.argv[1:] == ["wear-variables"]:
+        print(wear_variables_table(), end="")
     else:
         print(parameter_table(), end="")

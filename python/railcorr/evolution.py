@@ -110,24 +110,28 @@ def passage_dataset(r: dict, sc: Scenario) -> xr.Dataset:
     return ds
 
 
-ZONE_VARS = {
-    # name: (engine key, unit, description)
-    "stick_area": ("stick_area", "m^2", "stick area of the wheel's contact (tread + flange)"),
-    "slip_area": ("slip_area", "m^2", "slip area of the wheel's contact (tread + flange)"),
-    "contact_area": ("contact_area", "m^2", "contact area of the wheel (tread + flange)"),
-    "frictional_work": (
-        "frictional_work",
-        "J",
-        "frictional work of the wheel's contact over one rolling step (tread + flange)",
-    ),
-    "zone_normal_load": (
-        "zone_normal_load",
-        "N",
-        "normal load of the wheel (tread + flange) as its contact crosses each rolling step",
-    ),
-}
-"""Quantities along the wear zone (at each rolling step of the contact point, ``zone_x``): summed
-over the wheel's two patches, and per patch as ``patch_<name>`` (``zone_patch_normal_load``)."""
+def wear_outputs() -> list[dict]:
+    """The fields of a passage's wear as the engine declares them (name, unit, dims,
+    description, ``per_passage``, ``patch_sum``: the name and description of a per-patch field's
+    sum over the wheel's two patches), in Dataset order: the one declaration the Dataset, the
+    docs and the plots read."""
+    return list(_core.wear_outputs())
+
+
+def _per_passage() -> tuple[str, ...]:
+    """The variables an evolution keeps of every passage: the declared fields kept per passage,
+    the wheels' sums over their patches before the per-patch fields, and the passage's
+    normal-load history."""
+    names: list[str] = []
+    sums = [o["patch_sum"][0] for o in wear_outputs() if o["per_passage"] and o["patch_sum"]]
+    for o in wear_outputs():
+        if not o["per_passage"]:
+            continue
+        if o["patch_sum"] and sums:
+            names += sums
+            sums = []
+        names.append(o["name"])
+    return (*names, "normal_load")
 
 
 def add_wear(ds: xr.Dataset, r: dict) -> xr.Dataset:
@@ -162,72 +166,13 @@ def add_wear(ds: xr.Dataset, r: dict) -> xr.Dataset:
             "distance from the track start",
         },
     )
-    n = ds.sizes["x"], ds.sizes["y"]
-    ds["wear_depth"] = (
-        ("wheel", "x", "y"),
-        np.asarray(r["wear_depth"], dtype=float).reshape(4, *n),
-        {
-            "units": "m",
-            "long_name": "wear of the rail surface by each wheel in this passage, depth normal "
-            "to the surface (material removed > 0)",
-        },
-    )
-    ds["rail_profile_change"] = (
-        ("rail", "x", "y"),
-        np.asarray(r["rail_profile_change"], dtype=float).reshape(2, *n),
-        {
-            "units": "m",
-            "long_name": "accumulated wear depth of each rail after this passage, normal to the "
-            "surface (material removed > 0)",
-        },
-    )
-    if "rail_profile_change_vertical" in r:
-        ds["rail_profile_change_vertical"] = (
-            ("rail", "x", "y"),
-            np.asarray(r["rail_profile_change_vertical"], dtype=float).reshape(2, *n),
-            {"units": "m", "long_name": "rail_profile_change as a vertical depth (Eq. 19)"},
-        )
-    if "rail_initial_depth" in r:
-        ds["rail_initial_depth"] = (
-            ("rail", "x", "y"),
-            np.asarray(r["rail_initial_depth"], dtype=float).reshape(2, *n),
-            {"units": "m", "long_name": "initial irregularity depth of each rail (w_30, Eq. 19)"},
-        )
-    nk = ds.sizes["zone_x"]
-    for name, (key, unit, desc) in ZONE_VARS.items():
-        per_patch = np.asarray(r[key], dtype=float).reshape(4, 2, nk)
-        pname = "zone_patch_normal_load" if name == "zone_normal_load" else f"patch_{name}"
-        ds[pname] = (
-            ("wheel", "patch", "zone_x"),
-            per_patch,
-            {"units": unit, "long_name": desc.replace(" (tread + flange)", "") + ", per patch"},
-        )
-        ds[name] = (("wheel", "zone_x"), per_patch.sum(axis=1), {"units": unit, "long_name": desc})
-    ds["zone_time"] = (
-        ("wheel", "patch", "zone_x"),
-        np.asarray(r["zone_time"], dtype=float).reshape(4, 2, nk),
-        {
-            "units": "s",
-            "long_name": "time at which each patch crossed each rolling step (NaN: not)",
-        },
-    )
-    cr = np.asarray(r["zone_creepage"], dtype=float).reshape(4, 2, nk, 3)
-    for i, (c, unit) in enumerate((("longitudinal", "-"), ("lateral", "-"), ("spin", "1/m"))):
-        ds[f"zone_creepage_{c}"] = (
-            ("wheel", "patch", "zone_x"),
-            cr[..., i],
-            {"units": unit, "long_name": f"{c} creepage of each patch at each rolling step"},
-        )
-    ds["zone_rail_position"] = (
-        ("wheel", "patch", "zone_x"),
-        np.asarray(r["zone_rail_position"], dtype=float).reshape(4, 2, nk),
-        {"units": "m", "long_name": "patch position across the rail head (profile coordinate)"},
-    )
-    ds["wear_mass"] = (
-        ("rail",),
-        np.asarray(r["wear_mass"], dtype=float),
-        {"units": "kg", "long_name": "material removed from each rail in this passage"},
-    )
+    for o in wear_outputs():
+        v = np.asarray(r[o["name"]], dtype=float)
+        ds[o["name"]] = (tuple(o["dims"]), v, {"units": o["unit"], "long_name": o["description"]})
+        if o["patch_sum"]:
+            name, desc = o["patch_sum"]
+            dims = tuple(d for d in o["dims"] if d != "patch")
+            ds[name] = (dims, v.sum(axis=1), {"units": o["unit"], "long_name": desc})
     ds.attrs.update(
         {
             "passage": int(r["passage"]),
@@ -242,28 +187,7 @@ def add_wear(ds: xr.Dataset, r: dict) -> xr.Dataset:
     return ds
 
 
-PER_PASSAGE = (
-    "wear_depth",
-    "rail_profile_change",
-    "rail_profile_change_vertical",
-    "stick_area",
-    "slip_area",
-    "contact_area",
-    "frictional_work",
-    "zone_normal_load",
-    "patch_stick_area",
-    "patch_slip_area",
-    "patch_contact_area",
-    "patch_frictional_work",
-    "zone_patch_normal_load",
-    "zone_time",
-    "zone_creepage_longitudinal",
-    "zone_creepage_lateral",
-    "zone_creepage_spin",
-    "zone_rail_position",
-    "wear_mass",
-    "normal_load",
-)
+PER_PASSAGE = _per_passage()
 """The variables an evolution keeps of every passage (the full histories of each passage stay in
 its own file, ``passages/passage-NNNN.nc``)."""
 

@@ -5,10 +5,11 @@
 
 use numpy::{IntoPyArray, PyArrayMethods};
 use pyo3::prelude::*;
-use pyo3::types::{PyBytes, PyDict};
+use pyo3::types::{PyBytes, PyDict, PyList};
 use railcorr::dynamics::passage::PassageOptions;
 use railcorr::geometry::contact_geometry::TableOptions;
 use railcorr::wear::evolution::{Evolution as Engine, EvolutionOptions};
+use railcorr::wear::outputs::WEAR_OUTPUTS;
 
 fn options(
     start: Option<f64>,
@@ -133,50 +134,22 @@ impl Evolution {
         d.set_item("reused", pw.reused)?;
         d.set_item("wear_x", g.xs().into_pyarray(py))?;
         d.set_item("wear_y", g.ys().into_pyarray(py))?;
-        let cube = |v: Vec<f64>, n0: usize| -> PyResult<Bound<'py, PyAny>> {
-            Ok(v.into_pyarray(py).reshape(vec![n0, nx, ny])?.into_any())
-        };
-        d.set_item("wear_depth", cube(pw.wear_by_wheel.concat(), 4)?)?;
-        d.set_item("rail_profile_change", cube(s.depth.concat(), 2)?)?;
-        d.set_item(
-            "rail_initial_depth",
-            cube(self.engine.initial_depth().concat(), 2)?,
-        )?;
-        let mut vert = Vec::with_capacity(2 * g.len());
-        for rail in 0..2 {
-            for i in 0..nx {
-                for j in 0..ny {
-                    vert.push(s.depth[rail][i * ny + j] / g.cos_slope[j]);
-                }
-            }
+        d.set_item("zone_step_x", pw.zone.step_x.clone().into_pyarray(py))?;
+        for (o, v) in self.engine.wear_outputs(&pw) {
+            let shape: Vec<usize> = o
+                .dims
+                .names()
+                .iter()
+                .map(|&n| match n {
+                    "wheel" => 4,
+                    "rail" | "patch" => 2,
+                    "x" => nx,
+                    "y" => ny,
+                    _ => pw.zone.nk,
+                })
+                .collect();
+            d.set_item(o.name, v.into_pyarray(py).reshape(shape)?)?;
         }
-        d.set_item("rail_profile_change_vertical", cube(vert, 2)?)?;
-        let z = &pw.zone;
-        let nk = z.nk;
-        let per = |v: &Vec<f64>| -> PyResult<Bound<'py, PyAny>> {
-            Ok(v.clone()
-                .into_pyarray(py)
-                .reshape(vec![4, 2, nk])?
-                .into_any())
-        };
-        d.set_item("zone_step_x", z.step_x.clone().into_pyarray(py))?;
-        d.set_item("zone_time", per(&z.time)?)?;
-        d.set_item("zone_normal_load", per(&z.normal_load)?)?;
-        d.set_item(
-            "zone_creepage",
-            z.creepage
-                .clone()
-                .into_pyarray(py)
-                .reshape(vec![4, 2, nk, 3])?,
-        )?;
-        d.set_item("zone_rail_position", per(&z.rail_position)?)?;
-        d.set_item("stick_area", per(&z.stick_area)?)?;
-        d.set_item("slip_area", per(&z.slip_area)?)?;
-        d.set_item("contact_area", per(&z.contact_area)?)?;
-        d.set_item("frictional_work", per(&z.frictional_work)?)?;
-        d.set_item("frictional_work_other", per(&z.frictional_work_other)?)?;
-        d.set_item("wear_mass", pw.wear_mass.to_vec())?;
-        d.set_item("work_mass", pw.work_mass.to_vec())?;
         d.set_item("wear_seconds", pw.wear_seconds)?;
         d.set_item("solves", pw.solves)?;
         d.set_item("max_depth_change", pw.max_depth_change)?;
@@ -185,7 +158,27 @@ impl Evolution {
     }
 }
 
+/// The fields of a passage's wear as the engine declares them (`WEAR_OUTPUTS`): name, unit,
+/// dims, description, whether an evolution keeps it per passage, and for a per-patch field the
+/// name and description of its sum over the wheel's patches (None otherwise).
+#[pyfunction]
+fn wear_outputs(py: Python<'_>) -> PyResult<Bound<'_, PyList>> {
+    let l = PyList::empty(py);
+    for o in WEAR_OUTPUTS {
+        let d = PyDict::new(py);
+        d.set_item("name", o.name)?;
+        d.set_item("unit", o.unit)?;
+        d.set_item("dims", o.dims.names().to_vec())?;
+        d.set_item("description", o.description)?;
+        d.set_item("per_passage", o.per_passage)?;
+        d.set_item("patch_sum", o.patch_sum)?;
+        l.append(d)?;
+    }
+    Ok(l)
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(wear_outputs, m)?)?;
     m.add_class::<Evolution>()?;
     Ok(())
 }

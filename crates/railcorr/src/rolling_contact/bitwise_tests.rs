@@ -111,8 +111,9 @@ fn run(c: &Case) -> u64 {
     let normal = if c.approach {
         // 0.9 of the Hertz approach under LOAD: a contact a little smaller than the load's
         let e = c.material.youngs_star();
-        let (cx, cy) = crate::hertz::curvatures_from_semi_axes(A, B, e, LOAD).unwrap();
-        let hz = crate::hertz::hertz_from_curvatures(cx, cy, e, LOAD).unwrap();
+        let (cx, cy) =
+            crate::rolling_contact::hertz::curvatures_from_semi_axes(A, B, e, LOAD).unwrap();
+        let hz = crate::rolling_contact::hertz::hertz_from_curvatures(cx, cy, e, LOAD).unwrap();
         NormalCondition::Approach(0.9 * hz.approach)
     } else {
         NormalCondition::Load(LOAD)

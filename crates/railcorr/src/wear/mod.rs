@@ -4,5 +4,6 @@
 //! that feeds the worn surface back into the next one (Fig. 9).
 
 pub mod evolution;
+pub mod outputs;
 pub mod patch_gap;
 pub mod zone;
