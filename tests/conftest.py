@@ -1,11 +1,51 @@
 """Shared fixtures; `tests/` is on sys.path so that the independent reference models import."""
 
+import functools
+import inspect
 import sys
 from pathlib import Path
 
 import pytest
 
 sys.path.insert(0, str(Path(__file__).parent))
+
+
+def stand_in_for(real):
+    """Decorator of a test's stand-in for a real function or class of the package or the engine:
+    every call of the stand-in is first bound to the real one's signature
+    (``inspect.signature``), so a call the real API would refuse fails in the test too; a
+    stand-in class must have every public attribute of the real class, and each method it
+    defines is checked against the real method of that name (its constructor against the real
+    constructor). A stand-in therefore cannot drift from the API it stands in for."""
+
+    def checked(fn, sig, bind_self=False):
+        @functools.wraps(fn)
+        def call(*args, **kwargs):
+            if bind_self:
+                sig.bind(*args[1:], **kwargs)
+            else:
+                sig.bind(*args, **kwargs)
+            return fn(*args, **kwargs)
+
+        return call
+
+    def decorate(fake):
+        if not inspect.isclass(fake):
+            return checked(fake, inspect.signature(real))
+        missing = [n for n in dir(real) if not n.startswith("_") and not hasattr(fake, n)]
+        assert not missing, f"stand-in {fake.__name__} lacks {missing} of {real.__name__}"
+        for name, attr in list(vars(fake).items()):
+            if name.startswith("_") or not hasattr(real, name):
+                continue
+            if isinstance(attr, staticmethod):
+                sig = inspect.signature(getattr(real, name))
+                setattr(fake, name, staticmethod(checked(attr.__func__, sig)))
+            elif inspect.isfunction(attr):
+                setattr(fake, name, checked(attr, inspect.signature(getattr(real, name))))
+        fake.__init__ = checked(fake.__init__, inspect.signature(real), bind_self=True)
+        return fake
+
+    return decorate
 
 
 @pytest.fixture(scope="session")

@@ -54,3 +54,20 @@ def test_plot_redraws_a_receptance_file_and_refuses_others(tmp_path):
     r = cli("plot", str(tmp_path / "missing.nc"), check=False)
     assert r.returncode == 2 and "no such results file" in r.stderr
     assert "Traceback" not in r.stderr
+
+
+def test_sweep_refuses_workers_with_a_scheduler_in_one_line(tmp_path):
+    # --workers sizes the local cluster that --scheduler replaces: both given is an error, before
+    # the sweep file is even read (it does not exist here).
+    r = cli(
+        "sweep",
+        str(tmp_path / "none.toml"),
+        "--workers",
+        "2",
+        "--scheduler",
+        "tcp://h:8786",
+        check=False,
+    )
+    assert r.returncode == 2 and "Traceback" not in r.stderr
+    assert "--workers 2 and --scheduler tcp://h:8786" in r.stderr
+    assert r.stderr.strip().count("\n") == 0

@@ -11,40 +11,51 @@ import struct
 
 import numpy as np
 import pytest
-import railcorr
 import typer
 import xarray as xr
-from conftest import SMALL_TABLE, near_wear_zone
+from conftest import SMALL_TABLE, near_wear_zone, stand_in_for
 from railcorr import _core, checkpoint
 from railcorr.commands.run import run_command
 from railcorr.errors import RailcorrError
+from railcorr.evolution import WEAR_PROGRESS_EVERY
 from rich.console import Console
 
 
+@stand_in_for(_core.Evolution)
 class StandIn:
-    """_core.Evolution's API (notes/evolution-api.md) over real passages."""
+    """_core.Evolution's API (its signatures: ``stand_in_for``) over real passages."""
 
     calls = []  # (passage, fraction) of every progress callback, for the tests
     signal_at = None  # (passage, call number): send SIGINT to this process there
+    passages_done = 0
 
-    def __init__(self, scenario_json, start=None, end=None, table=None, done=0):
+    def __init__(
+        self, scenario_json, start=None, end=None, table=None, after_zone=None, shift_lead=None
+    ):
         self.json, self.start, self.end, self.table = scenario_json, start, end, table
-        self.passages_done = done
+
+    @property
+    def passages_represented(self):
+        return self.passages_done
 
     @staticmethod
-    def restore(scenario_json, data, start=None, end=None, table=None):
+    def restore(
+        scenario_json, data, start=None, end=None, table=None, after_zone=None, shift_lead=None
+    ):
         if data[:4] != b"SIN1":
             raise RailcorrError("corrupt engine state")
         done, n = struct.unpack("<II", data[4:12])
         o = json.loads(data[12 : 12 + n])
         table = None if o["table"] is None else tuple(o["table"])
-        return StandIn(scenario_json, o["start"], o["end"], table, done)
+        e = StandIn(scenario_json, o["start"], o["end"], table)
+        e.passages_done = done
+        return e
 
     def checkpoint(self):
         o = json.dumps({"start": self.start, "end": self.end, "table": self.table}).encode()
         return b"SIN1" + struct.pack("<II", self.passages_done, len(o)) + o
 
-    def run_passage(self, progress=None, progress_every=None):
+    def run_passage(self, progress=None):
         k = self.passages_done + 1
         count = [0]
 
@@ -62,7 +73,7 @@ class StandIn:
                 end=self.end,
                 table=self.table,
                 progress=cb,
-                progress_every=progress_every,
+                progress_every=WEAR_PROGRESS_EVERY,  # the wear engine's interval
             )
         )
         if r["interrupted"]:
@@ -101,7 +112,7 @@ class StandIn:
 @pytest.fixture(scope="module")
 def installed():
     with pytest.MonkeyPatch.context() as m:
-        m.setattr(_core, "Evolution", StandIn, raising=False)
+        m.setattr(_core, "Evolution", StandIn)
         yield StandIn
 
 
@@ -195,12 +206,6 @@ def test_a_finished_evolution_is_continued_for_more_passages(stand_in, scen, ref
         assert np.asarray(ds[v]).tobytes() == np.asarray(ref[v]).tobytes(), v
     with pytest.raises(RailcorrError, match="4 passages done already"):
         run(None, None, resume=tmp_path / "b", passages=2, start=None, end=None, table=None)
-
-
-def test_without_the_engine_an_evolution_is_refused_in_one_line(scen, tmp_path, monkeypatch):
-    monkeypatch.delattr(_core, "Evolution", raising=False)
-    with pytest.raises(RailcorrError, match="no wear engine"):
-        railcorr.evolve(near_wear_zone(), passages=2, **RUN)
 
 
 def test_the_evolution_sweep_kind_runs_and_reduces_a_point(stand_in, tmp_path):

@@ -13,11 +13,7 @@ import numpy as np
 import pytest
 import railcorr
 import xarray as xr
-from railcorr import _core, checkpoint
-
-pytestmark = pytest.mark.skipif(
-    not hasattr(_core, "Evolution"), reason="this build has no wear engine (_core.Evolution)"
-)
+from railcorr import checkpoint
 
 RANGE = ("--start", "9.0", "--end", "12.0")
 """The bogie from 9 m to 12 m: both wheelsets cross the 60 mm wear zone at 10.5-10.56 m."""

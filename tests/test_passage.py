@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import railcorr
+from conftest import near_wear_zone
 from railcorr.errors import RailcorrError
 
 SMALL_TABLE = (6e-3, 61, 10e-3, 5)
@@ -368,3 +369,26 @@ def test_a_run_started_in_the_curve_starts_in_steady_curving():
         b = float(part["wheelset_lateral_shift"].sel(wheelset=ws).mean()) * 1e3
         print(f"\nwheelset {ws}: full passage {a:.3f} mm, started at 60 m {b:.3f} mm")
         assert abs(a - b) < 0.1
+
+
+def test_progress_every_is_honoured_in_a_run_with_wear_or_refused_in_one_line():
+    # A run with wear goes through the wear engine, which calls back every WEAR_PROGRESS_EVERY
+    # time steps: a multiple of it is honoured (every k-th call), any other interval refused.
+    from railcorr.evolution import WEAR_PROGRESS_EVERY
+
+    sc = near_wear_zone(wear={"zone_length": 0.1})
+    run = {"start": 1.25, "end": 4.0, "table": SMALL_TABLE}
+    seen = {}
+    for every in (None, 2 * WEAR_PROGRESS_EVERY):
+        calls = []
+        ds = railcorr.run(
+            sc, progress=lambda f, s, c=calls: c.append(f), progress_every=every, **run
+        )
+        assert ds.attrs["wear"] == 1
+        seen[every] = calls
+    steps = int(ds.attrs["steps"])
+    assert len(seen[None]) == (steps - 1) // WEAR_PROGRESS_EVERY
+    assert seen[2 * WEAR_PROGRESS_EVERY] == seen[None][1::2]
+    with pytest.raises(RailcorrError, match="progress_every = 3000 time steps") as e:
+        railcorr.run(sc, progress=lambda f, s: True, progress_every=3000, **run)
+    assert "\n" not in str(e.value)

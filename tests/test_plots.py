@@ -131,7 +131,7 @@ def test_receptance_marks_are_named_in_the_legend_never_as_text_on_the_plot():
 
 
 @pytest.mark.parametrize(
-    "kind", ["passage", "receptance", "contact", "geometry", "sweep", "evolution"]
+    "kind", ["passage", "receptance", "contact", "sweep", "evolution"]
 )
 def test_every_kind_has_a_figure_module(kind):
     assert kind in plots.MODULES

@@ -28,14 +28,37 @@ RAIL_OF_WHEEL = {1: 1, 2: 2, 3: 1, 4: 2}
 PATCHES = ("tread", "flange")
 
 
-def _engine_class():
-    cls = getattr(_core, "Evolution", None)
-    if cls is None:
+WEAR_PROGRESS_EVERY = 2000
+"""Time steps between the wear engine's progress calls (about 30 ms of one core). The engine
+fixes it (``Evolution::new`` caps the passage's interval at 2000 steps) and the binding's
+``_core.Evolution.run_passage`` takes no interval: a run with wear honours a ``progress_every``
+that is a multiple of it (``Engine.run_passage``) and refuses any other."""
+
+
+def _every(progress: Callable | None, progress_every: int | None) -> Callable | None:
+    """`progress` called at every `progress_every`-th time step of a run with wear: the engine
+    calls back every ``WEAR_PROGRESS_EVERY`` steps, so every (progress_every /
+    WEAR_PROGRESS_EVERY)-th of its calls goes on to `progress` (the others keep the run going).
+    RailcorrError (one line) for an interval the engine cannot give."""
+    if progress_every is None or int(progress_every) == WEAR_PROGRESS_EVERY:
+        return progress
+    n = int(progress_every)
+    if n <= 0 or n % WEAR_PROGRESS_EVERY:
         raise RailcorrError(
-            "this build of railcorr has no wear engine (railcorr._core.Evolution): wear and its "
-            "feedback between passages are not available; run one passage (--passages 1)"
+            f"progress_every = {progress_every} time steps: a run with wear calls its progress "
+            f"every {WEAR_PROGRESS_EVERY} steps (the wear engine's interval); give a positive "
+            f"multiple of {WEAR_PROGRESS_EVERY}, or None, or run without wear (wear=False)"
         )
-    return cls
+    if progress is None:
+        return None
+    k = n // WEAR_PROGRESS_EVERY
+    calls = [0]
+
+    def every_kth(fraction, s_bogie):
+        calls[0] += 1
+        return progress(fraction, s_bogie) if calls[0] % k == 0 else True
+
+    return every_kth
 
 
 class Engine:
@@ -60,7 +83,7 @@ class Engine:
             else (float(table[0]), int(table[1]), float(table[2]), int(table[3]))
         )
         kw = {} if shift_lead is None else {"shift_lead": float(shift_lead)}
-        return cls(_engine_class()(scenario.to_json(), start=start, end=end, table=t, **kw))
+        return cls(_core.Evolution(scenario.to_json(), start=start, end=end, table=t, **kw))
 
     @classmethod
     def restore(
@@ -78,7 +101,7 @@ class Engine:
             else (float(table[0]), int(table[1]), float(table[2]), int(table[3]))
         )
         return cls(
-            _engine_class().restore(scenario.to_json(), bytes(state), start=start, end=end, table=t)
+            _core.Evolution.restore(scenario.to_json(), bytes(state), start=start, end=end, table=t)
         )
 
     @property
@@ -88,12 +111,9 @@ class Engine:
     def run_passage(
         self, progress: Callable | None = None, progress_every: int | None = None
     ) -> dict:
-        if progress_every is not None:
-            try:
-                return self._e.run_passage(progress=progress, progress_every=progress_every)
-            except TypeError:
-                pass  # a binding without the keyword: its default interval
-        return self._e.run_passage(progress=progress)
+        """The next passage (the engine's dict). ``progress(fraction, s_bogie)`` every
+        `progress_every` time steps (None: ``WEAR_PROGRESS_EVERY``; see ``_every``)."""
+        return self._e.run_passage(progress=_every(progress, progress_every))
 
     def checkpoint(self) -> bytes:
         return bytes(self._e.checkpoint())
@@ -509,15 +529,6 @@ def wave_shift(ds: xr.Dataset, variable: str = "wear_depth") -> xr.DataArray:
     )
 
 
-def zone_load_amplitude(ds: xr.Dataset) -> xr.DataArray:
-    """Peak-to-trough (N) of each wheel's normal load along the wear zone in each passage
-    (passage, wheel), from ``zone_normal_load`` where the wheel is in contact."""
-    n = ds["zone_normal_load"].where(ds["zone_normal_load"] > 0)
-    return (n.max("zone_x") - n.min("zone_x")).assign_attrs(
-        units="N", long_name="peak-to-trough of the normal load along the wear zone"
-    )
-
-
 __all__ = [
     "Engine",
     "add_wear",
@@ -531,5 +542,4 @@ __all__ = [
     "wave_depth",
     "worn",
     "wave_shift",
-    "zone_load_amplitude",
 ]

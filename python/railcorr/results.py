@@ -71,21 +71,15 @@ def stamp(ds: xr.Dataset, scenario, kind: str) -> xr.Dataset:
 
 
 def kind_of(ds: xr.Dataset, path: str | Path = "") -> str:
-    """The kind of a railcorr results file (its ``kind`` attribute; files written before the
-    attribute existed are recognised by their title). One-line error if it is none."""
+    """The kind of a railcorr results file: its ``kind`` attribute, one of ``KINDS``. One-line
+    error if it is none."""
     kind = str(ds.attrs.get("kind", ""))
-    title = str(ds.attrs.get("title", ""))
-    if title == TITLES["sweep"]:
-        return "sweep"  # early sweep files held the sweep's kind in `kind`
     if kind in KINDS:
         return kind
-    by_title = {v: k for k, v in TITLES.items()}
-    if title in by_title:
-        return by_title[title]
     where = f"{path}: " if path else ""
     raise RailcorrError(
-        f"{where}not a railcorr results file (attribute kind = {kind!r}, title = {title!r}; "
-        "railcorr writes kind = " + ", ".join(KINDS) + ")"
+        f"{where}not a railcorr results file (attribute kind = {kind!r}; railcorr writes "
+        "kind = " + ", ".join(KINDS) + ")"
     )
 
 

@@ -685,6 +685,16 @@ def _read_point(out: Path, p: Point) -> PointResult | None:
     return PointResult(None, ds, "", float(ds.attrs.get("point_seconds", math.nan)))
 
 
+def check_cluster(scheduler: str | None, workers: int | None) -> None:
+    """Refuses in one line both a scheduler and a number of workers: the workers are those of
+    the local cluster, which a scheduler's address replaces (its workers are its own)."""
+    if scheduler and workers is not None:
+        raise RailcorrError(
+            f"--workers {workers} and --scheduler {scheduler}: --workers sizes the local Dask "
+            "cluster, --scheduler uses a running scheduler's workers instead; give one of them"
+        )
+
+
 @contextlib.contextmanager
 def _client(scheduler: str | None, workers: int | None):
     import logging
@@ -735,6 +745,7 @@ def sweep(
     defaults to one worker."""
     from dask.distributed import as_completed
 
+    check_cluster(scheduler, workers)
     sw = source if isinstance(source, Sweep) else load_sweep(source)  # checked before running
     out_dir = Path(out) if out is not None else None
     results: dict[str, PointResult] = {}
@@ -852,9 +863,13 @@ def gather(sw: Sweep, results: dict[str, PointResult]) -> xr.Dataset:
     return ds
 
 
-def run_sweep(path: str | Path, scheduler: str | None = None, progress=None) -> xr.Dataset:
-    """The sweep without files (as ``sweep(path, out=None, ...)``)."""
-    return sweep(path, None, scheduler=scheduler, progress=progress)
-
-
-__all__ = ["KINDS", "Kind", "Option", "gather", "load_sweep", "register", "run_sweep", "sweep"]
+__all__ = [
+    "KINDS",
+    "Kind",
+    "Option",
+    "check_cluster",
+    "gather",
+    "load_sweep",
+    "register",
+    "sweep",
+]

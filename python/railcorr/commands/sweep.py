@@ -12,7 +12,7 @@ from railcorr import plots
 from railcorr.commands import command_line, print_figures
 from railcorr.report import write_report
 from railcorr.summary import sweep_summary
-from railcorr.sweep import load_sweep, sweep
+from railcorr.sweep import check_cluster, load_sweep, sweep
 
 
 def sweep_command(
@@ -27,6 +27,7 @@ def sweep_command(
         TimeRemainingColumn,
     )
 
+    check_cluster(scheduler, workers)
     sw = load_sweep(path)  # a bad file stops here, before a cluster starts
     out = Path(out)
     where = f"the Dask scheduler at {scheduler}" if scheduler else "a local Dask cluster"

@@ -23,7 +23,6 @@ MODULES = {
     "passage": "railcorr.plots.passage",
     "receptance": "railcorr.plots.receptance",
     "contact": "railcorr.plots.contact",
-    "geometry": "railcorr.plots.geometry",
     "sweep": "railcorr.plots.sweep",
     "evolution": "railcorr.plots.evolution",
     "growth": "railcorr.plots.growth",

@@ -163,9 +163,3 @@ def wear_zone(ds: xr.Dataset) -> tuple[float, float]:
     # wear.zone_start is measured from the start of the transition curve.
     s0 = float(sc["curve"]["tangent_length"] + sc["wear"]["zone_start"])
     return s0, s0 + float(sc["wear"]["zone_length"])
-
-
-def label_of(da: xr.DataArray, fallback: str, scale: str = "") -> str:
-    """An axis label with the unit: 'normal load (kN)'."""
-    unit = scale or da.attrs.get("units", "")
-    return f"{fallback} ({unit})" if unit and unit != "-" else fallback
