@@ -13,7 +13,13 @@ def cli(*args, check=True):
     )
 
 
-@pytest.mark.parametrize("command", ["run", "receptance", "contact", "config", "plot", "sweep"])
+def _commands() -> list[str]:
+    from railcorr.cli import app
+
+    return sorted(c.name or c.callback.__name__ for c in app.registered_commands)
+
+
+@pytest.mark.parametrize("command", _commands())
 def test_every_command_has_help(command):
     out = cli(command, "--help").stdout
     assert "Usage" in out

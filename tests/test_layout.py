@@ -8,18 +8,10 @@ from pathlib import Path
 import pytest
 
 PKG = Path(__file__).resolve().parents[1] / "python" / "railcorr"
-PHYSICS = [
-    "alignment",
-    "contact",
-    "geometry",
-    "passage",
-    "receptance",
-    "scenario",
-    "results",
-    "sweep",
-    "paper",
-    "summary",
-]
+FRONT = {"cli", "report"}
+"""The modules that may draw or print: the command line and the report."""
+PHYSICS = sorted(p.stem for p in PKG.glob("*.py") if p.stem not in FRONT)
+"""Every other module of the package: the physics, the scenario, the results, the summaries."""
 
 
 def imports(path: Path) -> set[str]:

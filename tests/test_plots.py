@@ -130,8 +130,20 @@ def test_receptance_marks_are_named_in_the_legend_never_as_text_on_the_plot():
         assert "pinned-pinned" in legend and "natural frequencies" in legend
 
 
-@pytest.mark.parametrize(
-    "kind", ["passage", "receptance", "contact", "sweep", "evolution"]
-)
-def test_every_kind_has_a_figure_module(kind):
-    assert kind in plots.MODULES
+@pytest.mark.parametrize("kind", sorted(KINDS))
+def test_every_kind_has_a_figure_module_and_a_title(kind):
+    import importlib
+
+    module = importlib.import_module(KINDS[kind].figures)
+    assert callable(module.figures), kind
+    assert KINDS[kind].title.startswith("railcorr "), kind
+
+
+def test_every_figure_module_serves_a_kind():
+    # a module of railcorr/plots that no kind names cannot be reached by `railcorr plot` or
+    # the report
+    import pathlib
+
+    names = {p.stem for p in pathlib.Path(plots.__file__).parent.glob("*.py")}
+    served = {KINDS[k].figures.rsplit(".", 1)[1] for k in KINDS}
+    assert names - {"__init__", "base"} == served

@@ -59,3 +59,10 @@ def test_another_speed_is_not_set_beside_the_paper(tmp_path):
         "vertical, this run",
         "lateral, this run",
     ]
+
+
+def test_every_summary_is_of_a_kind_of_results():
+    from railcorr.results import KINDS
+    from railcorr.summary import SUMMARIES
+
+    assert set(SUMMARIES) <= set(KINDS)

@@ -21,7 +21,7 @@ import numpy as np
 import xarray as xr
 
 from railcorr import _core
-from railcorr.results import TITLES, kind_of
+from railcorr.results import KINDS, kind_of
 from railcorr.scenario import differences, schema, to_toml
 from railcorr.summary import Summary, Table, summary_of
 
@@ -122,7 +122,7 @@ def render(
 
     kind = kind_of(ds)
     now = _dt.datetime.now(_dt.UTC).strftime("%Y-%m-%d %H:%M:%S UTC")
-    title = TITLES.get(kind, f"railcorr {kind}")
+    title = KINDS[kind].title
     name = ds.attrs.get("scenario_name", "")
     summ = summary_of(ds, kind)
     if extra is not None:

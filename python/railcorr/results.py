@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -33,17 +34,27 @@ def profile_note(scenario: str | Scenario) -> str:
     return f"{head}; wheel: {w['source']}; rail: {r['source']}"
 
 
-KINDS = ("passage", "receptance", "contact", "sweep", "evolution", "growth")
-"""What a results file holds, in its ``kind`` attribute; ``railcorr plot`` chooses by it."""
+@dataclass(frozen=True)
+class ResultKind:
+    """One kind of results file (its ``kind`` attribute)."""
 
-TITLES = {
-    "passage": "railcorr passage",
-    "receptance": "railcorr track receptance",
-    "contact": "railcorr rolling contact",
-    "sweep": "railcorr sweep",
-    "evolution": "railcorr evolution",
-    "growth": "railcorr growth-rate spectrum",
+    title: str
+    """The file's ``title`` attribute and the heading of its report."""
+    figures: str
+    """The module of its figures (``railcorr.plots``): a function ``figures(ds) -> Figures``."""
+
+
+KINDS: dict[str, ResultKind] = {
+    "passage": ResultKind("railcorr passage", "railcorr.plots.passage"),
+    "receptance": ResultKind("railcorr track receptance", "railcorr.plots.receptance"),
+    "contact": ResultKind("railcorr rolling contact", "railcorr.plots.contact"),
+    "sweep": ResultKind("railcorr sweep", "railcorr.plots.sweep"),
+    "evolution": ResultKind("railcorr evolution", "railcorr.plots.evolution"),
+    "growth": ResultKind("railcorr growth-rate spectrum", "railcorr.plots.growth"),
 }
+"""What a results file can hold, by its ``kind`` attribute: the one list the files, the figures
+(``railcorr.plots``), the report and ``railcorr plot`` read. A new kind is one line here and
+its figure module."""
 
 
 def stamp(ds: xr.Dataset, scenario, kind: str) -> xr.Dataset:
@@ -53,7 +64,7 @@ def stamp(ds: xr.Dataset, scenario, kind: str) -> xr.Dataset:
     ds.attrs.update(
         {
             "kind": kind,
-            "title": TITLES.get(kind, f"railcorr {kind}"),
+            "title": KINDS[kind].title,
             "railcorr_version": _core.__version__,
             "conventions": "SI units (attrs['units'] per variable); x forward, y right, z down",
             "source": "railcorr, after Jin et al., 3-D train-track model for rail corrugation",

@@ -5,7 +5,7 @@ line why the Dataset cannot give it.
 
 ``figures(ds)`` draws every figure of the Dataset's kind (its ``kind`` attribute) and ``save``
 writes them as PNG files. A new kind of results is one module here with a function
-``figures(ds) -> Figures`` (see ``base.collect``) and one line in ``MODULES``.
+``figures(ds) -> Figures`` (see ``base.collect``), named in ``railcorr.results.KINDS``.
 """
 
 from __future__ import annotations
@@ -17,29 +17,19 @@ import xarray as xr
 
 from railcorr.errors import RailcorrError
 from railcorr.plots.base import Figures, NotDrawable, png_base64
-from railcorr.results import kind_of
-
-MODULES = {
-    "passage": "railcorr.plots.passage",
-    "receptance": "railcorr.plots.receptance",
-    "contact": "railcorr.plots.contact",
-    "sweep": "railcorr.plots.sweep",
-    "evolution": "railcorr.plots.evolution",
-    "growth": "railcorr.plots.growth",
-}
-"""The figure module of each kind of results."""
+from railcorr.results import KINDS, kind_of
 
 
 def figures(ds: xr.Dataset, kind: str | None = None) -> Figures:
     """Every figure of the Dataset that its data allows (and, for the others, why not)."""
     kind = kind or kind_of(ds)
-    if kind not in MODULES:
+    if kind not in KINDS:
         raise RailcorrError(
-            f'results of kind "{kind}": no figures yet (figures exist for '
-            + ", ".join(MODULES)
+            f'results of kind "{kind}": not a kind of railcorr results (kinds: '
+            + ", ".join(KINDS)
             + ")"
         )
-    return importlib.import_module(MODULES[kind]).figures(ds)
+    return importlib.import_module(KINDS[kind].figures).figures(ds)
 
 
 def save(ds: xr.Dataset, out: str | Path, kind: str | None = None) -> Figures:
@@ -50,4 +40,4 @@ def save(ds: xr.Dataset, out: str | Path, kind: str | None = None) -> Figures:
     return figs
 
 
-__all__ = ["MODULES", "Figures", "NotDrawable", "figures", "png_base64", "save"]
+__all__ = ["Figures", "NotDrawable", "figures", "png_base64", "save"]
