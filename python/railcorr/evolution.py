@@ -7,13 +7,16 @@ constant part taken off, Fig. 19), its maximum depth along the rail (Figs. 16, 1
 over the passages and its shift along the rail (S_w of Figs. 18, 19).
 
 The engine is reached through ``Engine`` only (one thin adapter: a rename in the binding is one
-edit here). Checkpoints and files are the command's (``railcorr.commands.run``,
-``railcorr.checkpoint``).
+edit here). ``evolve`` runs the passages (``run_passages``, the one loop, which ``railcorr run``
+uses too), optionally kept in a run directory with a checkpoint after every passage
+(``railcorr.checkpoint``) to continue from.
 """
 
 from __future__ import annotations
 
+import json
 from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -388,6 +391,201 @@ def evolution_dataset(
     return ds
 
 
+RESULTS = "results.nc"
+"""The evolution's (or single passage's) results file in a run directory."""
+PASSAGES_DIR = "passages"
+
+
+def passage_file(k: int) -> str:
+    """The results file of passage k of an evolution, relative to the run directory."""
+    return f"{PASSAGES_DIR}/passage-{k:04d}.nc"
+
+
+def encoding_of(ds: xr.Dataset, enc: dict = ENCODING) -> dict:
+    """Compression of the variables with an (x, y) surface."""
+    return {v: dict(enc) for v, da in ds.data_vars.items() if {"x", "y"} <= set(da.dims)}
+
+
+def gather(run_dir: Path, ck, sc: Scenario, interrupted: bool) -> xr.Dataset:
+    """The evolution Dataset of the passages a run directory holds (its checkpoint's files)."""
+    import contextlib
+
+    # The passages' files stay open and are read lazily without caching (cache=False): the
+    # concatenation then reads each variable of all passages only while it is copied into the
+    # result, so the peak memory is the result plus one variable's passages, not twice the
+    # result (30 passages of jin2006-evolution: 1.84 GB when each file was loaded whole).
+    with contextlib.ExitStack() as files:
+        parts = []
+        for rel, _ in ck.files:
+            p = files.enter_context(
+                xr.open_dataset(Path(run_dir) / rel, engine="h5netcdf", cache=False)
+            )
+            keep = [v for v in (*PER_PASSAGE, "wheelset_distance", "rail_initial_depth") if v in p]
+            parts.append(p[keep].assign_attrs(p.attrs))
+        return evolution_dataset(parts, sc, interrupted=interrupted).load()
+
+
+def _options(start, end, table) -> dict:
+    """The run's options that change its numbers, as a checkpoint keeps them."""
+    return {
+        "start": start,
+        "end": end,
+        "table": None if table is None else list(table),
+        "wear": True,
+    }
+
+
+def start_run(
+    sc: Scenario,
+    passages: int,
+    run_dir: Path,
+    *,
+    start: float | None = None,
+    end: float | None = None,
+    table: tuple[float, int, float, int] | None = None,
+    resume=None,
+):
+    """The engine and the checkpoint of an evolution of `passages` passages kept in `run_dir`
+    (``railcorr.checkpoint``): (Engine, Checkpoint). `resume`: a Checkpoint already checked
+    (``checkpoint.check_resumable``) continues from it; False starts a new run (its checkpoint
+    written at once); None continues the run in `run_dir` when it is an evolution of the same
+    scenario and options (checked as on ``railcorr run --resume``), and otherwise starts a new
+    one, but refuses to write over an unfinished run of another scenario or options."""
+    from railcorr import checkpoint
+
+    run_dir = Path(run_dir)
+    options = _options(start, end, table)
+    if resume is None:
+        old = checkpoint.read(run_dir)
+        same = (
+            old is not None
+            and old.kind == "evolution"
+            and old.scenario_fingerprint == checkpoint.fingerprint(sc.to_json())
+            and all(old.options.get(k) == v for k, v in options.items())
+        )
+        if same:
+            checkpoint.check_resumable(old, run_dir, sc.to_json(), options)
+            resume = old
+        elif old is not None and old.kind == "evolution" and old.passages_done < old.passages:
+            raise RailcorrError(
+                f"{run_dir}: holds an unfinished run of another scenario or options "
+                f'({old.passages_done} of {old.passages} passages of "{old.name}"); continue it '
+                f"with `railcorr run --resume {run_dir}`, or give another checkpoint_dir"
+            )
+        else:
+            resume = False
+    if resume is not False:
+        ck = resume
+        if passages < ck.passages_done:
+            raise RailcorrError(
+                f"passages = {passages}: the run in {run_dir} has {ck.passages_done} passages "
+                "done already; give at least that many"
+            )
+        # The engine is restored with the scenario it was made with (the checkpoint's, whose
+        # wear.passages is the count the run started with: the engine's state names the whole
+        # scenario; the count changes none of its numbers), so a run can be continued for more.
+        made_with = Scenario(json.loads(ck.scenario_json), name=sc.name, preset=sc.preset)
+        eng = Engine.restore(made_with, ck.engine, start=start, end=end, table=table)
+        if eng.passages_done != ck.passages_done:
+            raise RailcorrError(
+                f"{checkpoint.path_in(run_dir)}: the engine state holds {eng.passages_done} "
+                f"passages, the checkpoint counts {ck.passages_done}; corrupt checkpoint; "
+                "nothing was changed"
+            )
+        ck.passages = passages
+        return eng, ck
+    eng = Engine.new(sc, start=start, end=end, table=table)
+    ck = checkpoint.Checkpoint(
+        scenario_json=sc.to_json(),
+        passages=passages,
+        options=options,
+        kind="evolution",
+        name=sc.name,
+        preset=sc.preset or "",
+        engine=eng.checkpoint(),
+    )
+    checkpoint.write(run_dir, ck)
+    return eng, ck
+
+
+@dataclass
+class Passages:
+    """What ``run_passages`` ran."""
+
+    done: list[xr.Dataset] = field(default_factory=list)
+    """The Datasets of the passages completed here (kept only without a run directory)."""
+    stopped_at: tuple[int, float] | None = None
+    """(passage, bogie distance m) where a passage was stopped inside, or None."""
+
+
+def run_passages(
+    sc: Scenario,
+    eng: Engine,
+    first: int,
+    last: int,
+    *,
+    run_dir: Path | None = None,
+    ck=None,
+    progress: Callable | None = None,
+    progress_every: int | None = None,
+    go_on: Callable[[], bool] | None = None,
+    passage_done: Callable[[int], None] | None = None,
+) -> Passages:
+    """The loop of an evolution: passages `first` to `last`, each on the surface the previous
+    ones wore (paper Fig. 9). ``progress(passage, fraction, s_bogie)`` during each passage
+    (every `progress_every` steps; False stops the passage); ``go_on()`` before each passage
+    (False: stop before it); ``passage_done(k)`` after passage k.
+
+    With `run_dir` (and its Checkpoint `ck`), passage k's file (``passage_file(k)``) and then
+    the checkpoint that counts it are written while the engine runs passage k + 1, on a second
+    thread (the engine does not hold the interpreter: ~2 s of writing per passage off the
+    run's time), one at a time and in order; a kill before the checkpoint is written runs
+    passage k again on a resume, with the same numbers. A passage stopped inside is written as
+    it stands (attribute ``interrupted`` = 1). Without `run_dir` the passages' Datasets are
+    kept in memory."""
+    import concurrent.futures
+
+    from railcorr import checkpoint
+    from railcorr.passage import _dataset
+    from railcorr.results import write_netcdf
+
+    out = Passages()
+
+    def commit(ds_k: xr.Dataset, k: int, engine: bytes) -> None:
+        p = write_netcdf(ds_k, run_dir / passage_file(k), encoding=encoding_of(ds_k))
+        ck.files.append((passage_file(k), checkpoint.file_sha256(p)))
+        ck.passages_done = k
+        ck.engine = engine
+        checkpoint.write(run_dir, ck)
+
+    with concurrent.futures.ThreadPoolExecutor(1, thread_name_prefix="railcorr-write") as writer:
+        pending = None
+        for k in range(first, last + 1):
+            if go_on is not None and not go_on():
+                break
+            cb = None if progress is None else (lambda f, s, k=k: progress(k, f, s))
+            r = eng.run_passage(progress=cb, progress_every=progress_every)
+            if pending is not None:
+                pending.result()  # the previous passage's file and checkpoint (raises its error)
+                pending = None
+            if r["interrupted"]:
+                if run_dir is not None:
+                    part = _dataset(r, sc)
+                    s = float(part["distance"].values[-1]) if part.sizes.get("time", 0) else 0.0
+                    out.stopped_at = (k, s)
+                    write_netcdf(part, run_dir / passage_file(k))
+                break
+            if run_dir is not None:
+                pending = writer.submit(commit, passage_dataset(r, sc), k, eng.checkpoint())
+            else:
+                out.done.append(passage_dataset(r, sc))
+            if passage_done is not None:
+                passage_done(k)
+        if pending is not None:
+            pending.result()
+    return out
+
+
 def evolve(
     scenario: str | Path | Scenario = "jin2006-evolution",
     passages: int | None = None,
@@ -396,30 +594,47 @@ def evolve(
     end: float | None = None,
     table: tuple[float, int, float, int] | None = None,
     progress: Callable | None = None,
+    progress_every: int | None = None,
+    checkpoint_dir: str | Path | None = None,
 ) -> xr.Dataset:
     """Runs `passages` passages (default ``wear.passages``), each on the surface the previous
     ones wore, and returns the evolution Dataset (kind ``evolution``). ``progress(passage,
-    fraction, s_bogie)`` is called during each passage; returning False stops the run (the
-    Dataset then holds the passages completed, ``attrs['interrupted'] = 1``). For a run that can
-    be killed and resumed, use ``railcorr run`` (checkpoints after every passage)."""
+    fraction, s_bogie)`` is called during each passage, every `progress_every` time steps (a
+    multiple of ``WEAR_PROGRESS_EVERY``; None: that); returning False stops the run (the
+    Dataset then holds the passages completed, ``attrs['interrupted'] = 1``).
+
+    `checkpoint_dir`: the run is kept there as ``railcorr run`` keeps it: the checkpoint
+    (``railcorr.checkpoint``) before the first passage and after every passage, each passage's
+    file (``passages/passage-NNNN.nc``); when the directory already holds an evolution of the
+    same scenario and options (start, end, table), it continues from its last checkpoint (for
+    more passages too), with the numbers of an uninterrupted run. The Dataset is then gathered
+    from the passages' files (``gather``)."""
     sc = load_scenario(scenario)
     n = int(passages if passages is not None else sc["wear"]["passages"])
     if n < 1:
         raise RailcorrError(f"passages = {n}: must be at least 1")
     sc = sc.replace(wear={"passages": n})
-    eng = Engine.new(sc, start=start, end=end, table=table)
-    done: list[xr.Dataset] = []
-    interrupted = False
-    for k in range(1, n + 1):
-        cb = None if progress is None else (lambda f, s, k=k: progress(k, f, s))
-        r = eng.run_passage(progress=cb)
-        if r["interrupted"]:
-            interrupted = True
-            break
-        done.append(passage_dataset(r, sc))
-    if not done:
+    if checkpoint_dir is None:
+        eng = Engine.new(sc, start=start, end=end, table=table)
+        ran = run_passages(sc, eng, 1, n, progress=progress, progress_every=progress_every)
+        if not ran.done:
+            raise RailcorrError("the run was stopped before its first passage was complete")
+        return evolution_dataset(ran.done, sc, interrupted=len(ran.done) < n)
+    run_dir = Path(checkpoint_dir)
+    eng, ck = start_run(sc, n, run_dir, start=start, end=end, table=table)
+    run_passages(
+        sc,
+        eng,
+        ck.passages_done + 1,
+        n,
+        run_dir=run_dir,
+        ck=ck,
+        progress=progress,
+        progress_every=progress_every,
+    )
+    if not ck.passages_done:
         raise RailcorrError("the run was stopped before its first passage was complete")
-    return evolution_dataset(done, sc, interrupted=interrupted)
+    return gather(run_dir, ck, sc, interrupted=ck.passages_done < n)
 
 
 # --- what the paper reads off the wear (Figs. 16, 18, 19) ---------------------------------
@@ -475,8 +690,6 @@ def wave_depth(w: xr.DataArray) -> xr.DataArray:
 def wavelength_of(ds: xr.Dataset) -> float:
     """The wavelength (m) whose shift along the rail is followed: the initial corrugation's, or
     else the dominant wavelength of the first passage's undulatory wear of wheel 1."""
-    import json
-
     c = json.loads(ds.attrs["scenario"])["corrugation"]
     if c["kind"] != "none" and c["depth"] > 0:
         return float(c["wavelength"])
@@ -535,6 +748,10 @@ __all__ = [
     "add_wear_of_single_passage",
     "evolution_dataset",
     "evolve",
+    "gather",
+    "passage_file",
+    "run_passages",
+    "start_run",
     "max_depth_along_rail",
     "max_undulatory_depth",
     "passage_dataset",

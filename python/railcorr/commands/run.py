@@ -16,8 +16,6 @@ A run can be stopped and continued:
 
 from __future__ import annotations
 
-import concurrent.futures
-import contextlib
 import json
 import time
 from pathlib import Path
@@ -30,20 +28,21 @@ from railcorr.checkpoint import Checkpoint
 from railcorr.commands import command_line, print_figures
 from railcorr.commands.stop import StopOnSignals
 from railcorr.errors import RailcorrError
+from railcorr.evolution import (
+    ENCODING,
+    RESULTS,
+    WEAR_PROGRESS_EVERY,
+    encoding_of,
+    gather,
+    passage_file,
+)
 from railcorr.results import open_results, write_netcdf
 from railcorr.scenario import Scenario, load_scenario
 from railcorr.summary import summary_of
 
-PROGRESS_EVERY = 2000
-"""Time steps between progress callbacks (about 30 ms of one core): how soon a signal is seen."""
-
-RESULTS = "results.nc"
-PASSAGES_DIR = "passages"
-
-
-def passage_file(k: int) -> str:
-    """The results file of passage k of an evolution, relative to the run directory."""
-    return f"{PASSAGES_DIR}/passage-{k:04d}.nc"
+PROGRESS_EVERY = WEAR_PROGRESS_EVERY
+"""Time steps between progress callbacks (about 30 ms of one core): how soon a signal is seen;
+the wear engine's own interval, which a passage without wear takes too."""
 
 
 def _resume_hint(out: Path) -> str:
@@ -236,8 +235,6 @@ def _single(sc, run_dir, ck, resuming, console, options, table, stop) -> xr.Data
         if done:
             bar.update(task, completed=1.0)
         bar.stop()
-        from railcorr.evolution import ENCODING
-
         write_netcdf(ds, path, encoding=_encoding(ds, ENCODING))
         if not done:
             s = float(ds["distance"].values[-1]) if ds.sizes.get("time", 0) else float("nan")
@@ -269,38 +266,20 @@ def _single(sc, run_dir, ck, resuming, console, options, table, stop) -> xr.Data
     )
 
 
-def gather(run_dir: Path, ck: Checkpoint, sc: Scenario, interrupted: bool) -> xr.Dataset:
-    """The evolution Dataset of the passages a run directory holds (its checkpoint's files)."""
-    from railcorr.evolution import PER_PASSAGE, evolution_dataset
-
-    # The passages' files stay open and are read lazily without caching (cache=False): the
-    # concatenation then reads each variable of all passages only while it is copied into the
-    # result, so the peak memory is the result plus one variable's passages, not twice the
-    # result (30 passages of jin2006-evolution: 1.84 GB before).
-    with contextlib.ExitStack() as files:
-        parts = []
-        for rel, _ in ck.files:
-            p = files.enter_context(xr.open_dataset(run_dir / rel, engine="h5netcdf", cache=False))
-            keep = [v for v in (*PER_PASSAGE, "wheelset_distance", "rail_initial_depth") if v in p]
-            parts.append(p[keep].assign_attrs(p.attrs))
-        return evolution_dataset(parts, sc, interrupted=interrupted).load()
-
-
 def _evolution(sc, run_dir, ck, resuming, console, options, table, stop) -> xr.Dataset:
-    from railcorr.evolution import ENCODING, Engine, passage_dataset
-    from railcorr.passage import _dataset
+    from railcorr.evolution import run_passages, start_run
 
     n = ck.passages
+    eng, ck = start_run(
+        sc,
+        n,
+        run_dir,
+        start=options.get("start"),
+        end=options.get("end"),
+        table=table,
+        resume=ck if resuming else False,
+    )
     if resuming:
-        eng = Engine.restore(
-            sc, ck.engine, start=options.get("start"), end=options.get("end"), table=table
-        )
-        if eng.passages_done != ck.passages_done:
-            raise RailcorrError(
-                f"{checkpoint.path_in(run_dir)}: the engine state holds {eng.passages_done} "
-                f"passages, the checkpoint counts {ck.passages_done}; corrupt checkpoint; "
-                "nothing was changed"
-            )
         if ck.passages_done:
             console.print(
                 f"resuming {run_dir}: passages 1–{ck.passages_done} of {n} done (checkpoint "
@@ -311,59 +290,33 @@ def _evolution(sc, run_dir, ck, resuming, console, options, table, stop) -> xr.D
             )
         else:
             console.print(f"resuming {run_dir}: no passage was complete; starting at passage 1")
-    else:
-        eng = Engine.new(sc, start=options.get("start"), end=options.get("end"), table=table)
-        ck.engine = eng.checkpoint()
-        ck.passages_done = 0
-        ck.files = []
-        checkpoint.write(run_dir, ck)
     t0 = time.time()
-    interrupted_at = None
-
-    def commit(ds_k: xr.Dataset, k: int, engine: bytes) -> None:
-        # passage k's file, then the checkpoint that counts it (a kill before the checkpoint
-        # is written runs passage k again on --resume: the same numbers)
-        p = write_netcdf(ds_k, run_dir / passage_file(k), encoding=_encoding(ds_k, ENCODING))
-        ck.files.append((passage_file(k), checkpoint.file_sha256(p)))
-        ck.passages_done = k
-        ck.engine = engine
-        checkpoint.write(run_dir, ck)
-
-    # Each passage's file and checkpoint are written on a second thread while the engine runs
-    # the next passage (it does not hold the interpreter): ~2 s of writing per passage off the
-    # passage's time (issue 10). One at a time, in order; ck is read only once it is done.
-    with (
-        _bar(console, "evolution") as bar,
-        concurrent.futures.ThreadPoolExecutor(1, thread_name_prefix="railcorr-write") as writer,
-    ):
+    with _bar(console, "evolution") as bar:
         total = bar.add_task(
             "passages", total=n, completed=ck.passages_done, what=f"{ck.passages_done}/{n} passages"
         )
-        pending = None
-        for k in range(ck.passages_done + 1, n + 1):
+
+        def cb(k, frac, s):
             if stop.requested:
-                break
+                return False
+            bar.update(total, completed=k - 1 + frac, what=f"passage {k}/{n}, s = {s:7.2f} m")
+            return True
 
-            def cb(frac, s, k=k):
-                if stop.requested:
-                    return False
-                bar.update(total, completed=k - 1 + frac, what=f"passage {k}/{n}, s = {s:7.2f} m")
-                return True
-
-            r = eng.run_passage(progress=cb, progress_every=PROGRESS_EVERY)
-            if pending is not None:
-                pending.result()  # the previous passage's file and checkpoint (raises its error)
-                pending = None
-            if r["interrupted"]:
-                part = _dataset(r, sc)
-                s = float(part["distance"].values[-1]) if part.sizes.get("time", 0) else 0.0
-                interrupted_at = (k, s)
-                write_netcdf(part, run_dir / passage_file(k))
-                break
-            pending = writer.submit(commit, passage_dataset(r, sc), k, eng.checkpoint())
+        def passage_done(k):
             bar.update(total, completed=k, what=f"{k}/{n} passages")
-        if pending is not None:
-            pending.result()
+
+        ran = run_passages(
+            sc,
+            eng,
+            ck.passages_done + 1,
+            n,
+            run_dir=run_dir,
+            ck=ck,
+            progress=cb,
+            progress_every=PROGRESS_EVERY,
+            go_on=lambda: not stop.requested,
+            passage_done=passage_done,
+        )
         bar.stop()
         complete = ck.passages_done == n
         path = run_dir / RESULTS
@@ -380,9 +333,9 @@ def _evolution(sc, run_dir, ck, resuming, console, options, table, stop) -> xr.D
                 if ds is not None
                 else f"no passage of {n} was complete: {path} not written"
             )
-            if interrupted_at is not None:
+            if ran.stopped_at is not None:
                 held += (
-                    f"; passage {k_now} stopped at s = {interrupted_at[1]:.2f} m "
+                    f"; passage {k_now} stopped at s = {ran.stopped_at[1]:.2f} m "
                     f"(what it ran: {run_dir / passage_file(k_now)})"
                 )
             _stopped(console, stop, held, run_dir, f"passage {k_now} runs again from its start")
@@ -395,6 +348,5 @@ def _evolution(sc, run_dir, ck, resuming, console, options, table, stop) -> xr.D
     )
 
 
-def _encoding(ds: xr.Dataset, enc: dict) -> dict:
-    """Compression of the variables with an (x, y) surface."""
-    return {v: dict(enc) for v, da in ds.data_vars.items() if {"x", "y"} <= set(da.dims)}
+_encoding = encoding_of
+"""Compression of the variables with an (x, y) surface (``railcorr.evolution.encoding_of``)."""
