@@ -1,4 +1,4 @@
-"""The growth-rate spectrum of corrugation (not in the paper; issue 11; docs/model.md "Growth-rate
+"""The growth-rate spectrum of corrugation (not in the paper; docs/model.md "Growth-rate
 spectrum"): which wavelengths of a broadband initial roughness the wear of one passage deepens
 and which it levels out.
 
@@ -36,7 +36,7 @@ import xarray as xr
 from railcorr import _core
 from railcorr.errors import RailcorrError
 from railcorr.evolution import RAIL_OF_WHEEL, evolve, worn
-from railcorr.scenario import Scenario, load_scenario
+from railcorr.scenario import Scenario, load_scenario, track_length
 
 BANDS = (0.01, 1.0)
 """Default band centres (m of wavelength): one-third octaves from 10 mm to 1 m."""
@@ -572,9 +572,7 @@ def growth(
     label = (lambda seed: f"seed {seed}") if seeded else (lambda seed: "run")
     opts = {"bands": (lo, hi), "receptance": receptance}
     if method == "antisymmetric":
-        d = sc.to_dict()
-        cv = d["curve"]
-        track = cv["tangent_length"] + cv["transition_length"] + cv["circular_length"]
+        track = track_length(sc)
         # the wheels stay within 10 m of the bogie (the engine's roughness table has the same)
         reach = (0.0 if start is None else start - 10.0, (track if end is None else end) + 10.0)
         with tempfile.TemporaryDirectory(prefix="railcorr-growth-") as tmp:
@@ -829,13 +827,7 @@ def track_marks(sc: Scenario, ev: xr.Dataset | None = None, receptance: bool = F
     n0 = (
         float(np.mean(loads))
         if np.size(loads)
-        else 0.25
-        * 9.81
-        * (
-            d["vehicle"]["car_mass"]
-            + d["vehicle"]["bogie_mass"]
-            + 2 * d["vehicle"]["wheelset_mass"]
-        )
+        else float(_core.vehicle_static(sc.to_json())["static_wheel_load"])
     )
     out["coupled_resonances_hz"] = coupled_resonances(r, sc, n0)
     return out

@@ -16,7 +16,7 @@ import xarray as xr
 from railcorr import _core
 from railcorr.errors import RailcorrError
 from railcorr.results import profile_note, stamp
-from railcorr.scenario import Scenario, load_scenario
+from railcorr.scenario import Scenario, load_scenario, track_length, wear_zone
 
 G = 9.81
 """Gravity used to express accelerations in g, as in the paper's Table 3 (m/s^2)."""
@@ -96,11 +96,6 @@ def run(
     return ds
 
 
-def _track_length(sc: Scenario) -> float:
-    c = sc["curve"]
-    return c["tangent_length"] + c["transition_length"] + c["circular_length"]
-
-
 def crosses_wear_zone(
     sc: Scenario, start: float | None = None, end: float | None = None
 ) -> str | None:
@@ -111,9 +106,8 @@ def crosses_wear_zone(
     past it. Otherwise why not, in words."""
     lt = sc["vehicle"]["half_wheelbase"]
     s0 = lt if start is None else float(start)
-    s1 = _track_length(sc) - lt if end is None else float(end)
-    z0 = sc["curve"]["tangent_length"] + sc["wear"]["zone_start"]
-    z1 = z0 + sc["wear"]["zone_length"]
+    s1 = track_length(sc) - lt if end is None else float(end)
+    z0, z1 = wear_zone(sc)
     margin = 0.5 * sc["contact"]["grid_nx"] * sc["contact"]["grid_dx"]
     zone = f"the wear zone ({z0:g}–{z1:g} m)"
     if s1 + lt < z0:
@@ -139,7 +133,7 @@ def _run_with_wear(sc, start, end, shift_lead, table, progress, progress_every) 
     from railcorr.evolution import Engine, add_wear_of_single_passage
 
     lt = sc["vehicle"]["half_wheelbase"]
-    stop = _track_length(sc) - lt if end is None else float(end)
+    stop = track_length(sc) - lt if end is None else float(end)
     try:
         eng = Engine.new(sc, start=start, end=stop, table=table, shift_lead=shift_lead)
         r = eng.run_passage(progress=progress, progress_every=progress_every)

@@ -216,3 +216,28 @@ def to_toml(data: dict[str, dict[str, Any]], title: str = "custom") -> str:
             lines.append(f"{f['name']} = {_toml_value(data[sec['key']][f['name']])}")
         lines.append("")
     return "\n".join(lines)
+
+
+def track_zones(sc: Scenario | dict) -> list[tuple[str, float, float]]:
+    """The track's zones along the distance from its start (m): tangent, transition, circular
+    curve, from the scenario's curve layout (a Scenario or its dict)."""
+    c = sc["curve"]
+    t1 = c["tangent_length"]
+    t2 = t1 + c["transition_length"]
+    return [
+        ("tangent", 0.0, t1),
+        ("transition", t1, t2),
+        ("circular curve", t2, t2 + c["circular_length"]),
+    ]
+
+
+def track_length(sc: Scenario | dict) -> float:
+    """The track's length (m): tangent + transition + circular curve."""
+    return track_zones(sc)[-1][2]
+
+
+def wear_zone(sc: Scenario | dict) -> tuple[float, float]:
+    """Start and end of the wear zone along the track (m): ``wear.zone_start`` is measured from
+    the start of the transition curve."""
+    s0 = sc["curve"]["tangent_length"] + sc["wear"]["zone_start"]
+    return s0, s0 + sc["wear"]["zone_length"]

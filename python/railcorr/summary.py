@@ -22,6 +22,7 @@ from railcorr.passage import (
     steady_curving,
     wear_zone_mask,
 )
+from railcorr.scenario import track_zones
 
 SATURATED = 0.99
 """|F_t| / (f N) at and above which a wheel is said to be in full slip (Coulomb limit)."""
@@ -65,13 +66,6 @@ def _kn(x: float) -> str:
     return "–" if not np.isfinite(x) else f"{x / 1e3:.1f}"
 
 
-def _curve_marks(sc: dict) -> tuple[float, float, float]:
-    c = sc["curve"]
-    t1 = c["tangent_length"]
-    t2 = t1 + c["transition_length"]
-    return t1, t2, t2 + c["circular_length"]
-
-
 def passage_summary(ds: xr.Dataset) -> Summary:
     """The summary of one passage: loads, steady curving, creep-force saturation, the Table-3
     accelerations in the wear zone (with the paper's row where the case is the paper's), the
@@ -82,7 +76,7 @@ def passage_summary(ds: xr.Dataset) -> Summary:
     lines = out.lines
     s_bogie = np.asarray(ds["distance"])
     wz0, wz1 = float(ds.attrs["wear_zone_start"]), float(ds.attrs["wear_zone_end"])
-    _, circle, end = _curve_marks(sc)
+    _, circle, end = track_zones(sc)[-1]
     if s_bogie.size:
         lines.append(
             f"bogie from {s_bogie[0]:.2f} m to {s_bogie[-1]:.2f} m along the track "

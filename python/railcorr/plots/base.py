@@ -17,6 +17,9 @@ from pathlib import Path
 import xarray as xr
 from matplotlib.figure import Figure
 
+from railcorr import scenario
+from railcorr.scenario import track_zones
+
 DPI = 120
 
 
@@ -100,18 +103,6 @@ ZONE_STYLE = {
 }
 
 
-def track_zones(sc: dict) -> list[tuple[str, float, float]]:
-    """The track's zones along the distance (m): tangent, transition, circular curve."""
-    c = sc["curve"]
-    t1 = c["tangent_length"]
-    t2 = t1 + c["transition_length"]
-    return [
-        ("tangent", 0.0, t1),
-        ("transition", t1, t2),
-        ("circular curve", t2, t2 + c["circular_length"]),
-    ]
-
-
 def mark_zones(ax, ds: xr.Dataset, label: bool = True) -> None:
     """Shades the tangent, transition and circular curve behind a plot against distance along
     the track and hatches the wear zone, naming each at the top of the axes where it is seen.
@@ -159,7 +150,5 @@ def wear_zone(ds: xr.Dataset) -> tuple[float, float]:
     """Start and end of the wear zone (m along the track)."""
     if "wear_zone_start" in ds.attrs:
         return float(ds.attrs["wear_zone_start"]), float(ds.attrs["wear_zone_end"])
-    sc = scenario_of(ds)
-    # wear.zone_start is measured from the start of the transition curve.
-    s0 = float(sc["curve"]["tangent_length"] + sc["wear"]["zone_start"])
-    return s0, s0 + float(sc["wear"]["zone_length"])
+    s0, s1 = scenario.wear_zone(scenario_of(ds))
+    return float(s0), float(s1)
