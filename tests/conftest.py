@@ -1,13 +1,28 @@
-"""Shared fixtures; `tests/` is on sys.path so that the independent reference models import."""
+"""Shared fixtures; `tests/` is on sys.path so that the independent reference models import.
 
+The fast loop: `python -m pytest -m "not slow"` (a few minutes); the whole suite without `-m`.
+
+The creep-force tables (railcorr's cache, ``$RAILCORR_CACHE``) are built into a folder of this
+test run unless the environment names one: the tests neither read nor fill the user's cache.
+"""
+
+import atexit
 import functools
 import inspect
+import os
+import shutil
 import sys
+import tempfile
 from pathlib import Path
 
 import pytest
 
 sys.path.insert(0, str(Path(__file__).parent))
+
+if not os.environ.get("RAILCORR_CACHE"):
+    # before railcorr is imported; the commands the tests start as processes inherit it
+    os.environ["RAILCORR_CACHE"] = tempfile.mkdtemp(prefix="railcorr-test-cache-")
+    atexit.register(shutil.rmtree, os.environ["RAILCORR_CACHE"], ignore_errors=True)
 
 
 def stand_in_for(real):

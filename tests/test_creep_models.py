@@ -1,6 +1,6 @@
 """The tangential-force models of the dynamics (``contact.creep_model``) against Kalker's linear
 theory, full slip, antisymmetry, and railcorr's exact solver at the contact patches of the
-default passage (issue 7 item 4; figures in docs/validation.md "Creep forces").
+default passage (figures in docs/validation.md "Creep forces").
 
 Sources: Kalker, Three-Dimensional Elastic Bodies in Rolling Contact (1990), Table E3 (through
 railcorr.contact.kalker_coefficients, nu = 0.3); Kalker, "A fast algorithm for the simplified
@@ -57,14 +57,14 @@ def test_full_slip_and_antisymmetry(model):
             assert m[k] == pytest.approx(-p[k], rel=1e-12, abs=1e-9)
 
 
-# The patches of issue 7 (today's geometry of the default preset's leading outer wheel, S1002 on
-# UIC60 1:40; semi-axes a = a_unit N^(1/3), b = b_unit N^(1/3) from geometry.table_lookup):
-# - gauge corner as the issue quotes it: N = 41 kN, phi = 1 1/m, (xi, eta) chosen so that SHE
-#   gives the issue's (Fx, Fy)/(mu N) = (-0.54, -0.84);
+# Patches of the default passage (the default preset's leading outer wheel, S1002 on UIC60
+# 1:40; semi-axes a = a_unit N^(1/3), b = b_unit N^(1/3) from geometry.table_lookup):
+# - gauge corner: N = 41 kN, phi = 1 1/m, (xi, eta) chosen so that SHE gives
+#   (Fx, Fy)/(mu N) = (-0.54, -0.84), the saturation found at the gauge corner;
 # - gauge corner of today's run in the circle (wheel 1, medians over 100-140 m);
 # - flange (delta = 1.17 rad, lateral shift -11 mm): N = 11.2 kN (today's flange load),
-#   phi = sin(delta)/r = 1.94 1/m, with today's eta = 2.0e-3 and the geometry's 1.7e-2 (issue
-#   item 1), xi = 0.
+#   phi = sin(delta)/r = 1.94 1/m, with today's eta = 2.0e-3 and the geometry's 1.7e-2,
+#   xi = 0.
 GAUGE = (1.897e-4, 7.157e-5)
 FLANGE = (3.304e-4, 1.427e-5)
 
@@ -116,8 +116,8 @@ def test_models_against_the_exact_solver_at_the_issue_patches(name):
     assert abs(t[0] - exact[0]) < 0.03 and abs(t[1] - exact[1]) < 0.03, (t, exact)
     assert abs(t[2] - exact[2]) < 0.06 * max(1.0, math.sqrt(a / b)), (t, exact)
     if name.startswith("gauge corner"):
-        # the issue's finding: SHE's spin moment has the wrong sign at the gauge corner
+        # SHE's spin moment has the wrong sign at the gauge corner
         assert got["shen-hedrick-elkins"][2] * exact[2] < 0
         assert got["fastsim"][2] * exact[2] > 0
-    # SHE overestimates the lateral force where the spin is large (issue 7 item 4)
+    # SHE overestimates the lateral force where the spin is large
     assert abs(got["shen-hedrick-elkins"][1]) > abs(exact[1]) - 0.005

@@ -5,7 +5,7 @@ conicity of both profile pairs.
 References (no published contact-geometry table for this pair was found, so the checks are
 independent computations, as `test_geometry_benchmark.py` does beside CONTACT for S1002/UIC60):
 
-1. an independent construction of both profiles in numpy from the arc facts of issue 8 (radii,
+1. an independent construction of both profiles in numpy from the profiles' published arcs (radii,
    centres; each piece ending at its tangent point with the next, the circle formulas written
    here, not the engine's ``profile_arcs.rs``), on a 5 µm grid, placed by the same rules (rail
    canted 1:40 about its top, gauge point 14 mm below the top, flange back at half the

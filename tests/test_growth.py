@@ -137,7 +137,7 @@ pair of runs checks every wheel and shows each rail's response to the other rail
 
 FINE = {"grid_nx": 31, "grid_ny": 59, "grid_dx": 0.6e-3, "grid_dy": 0.6e-3}
 """The contact grid of the engine's checks (0.6 mm): on the 1.2 mm grid the trailing, partly
-sticking wheels' stick/slip boundary moves by whole elements (helper growth-2: wheel 4 deviates
+sticking wheels' stick/slip boundary moves by whole elements (measured: wheel 4 deviates
 16.5 % from linearity there), and the spectrum's band for wheel 4 lies 26 % beyond the single
 wavelength's, 4 standard errors of 8 seeds (the broadband roughness, larger, moves the boundary
 more): on 0.6 mm the two agree to 2 % (docs/validation.md "Growth-rate spectrum")."""
@@ -224,9 +224,9 @@ def _along(ds, v, seed=0):
 LINEARITY = 0.05
 """Tolerance of the linearity check (rms relative): the odd-order terms left in W_lin are O(R^2)
 relative; the dynamics' inputs (loads, creepages) show them below 0.5 % at this roughness,
-shrinking x4 per halving (helper growth-2); the rest is the contact grid's element discreteness,
+shrinking x4 per halving (measured); the rest is the contact grid's element discreteness,
 which converges with the grid (W_lin full vs half, wheels 1-4: 1.8/0.9/4.4/16.5 % on 1.2 mm,
-0.7/1.1/2.4/4.6 % on 0.6 mm, growth-2, before the contact code's speed-up)."""
+0.7/1.1/2.4/4.6 % on 0.6 mm, measured before the contact code's speed-up)."""
 
 
 def test_halving_the_roughness_halves_the_undulatory_wear_it_causes(linear):

@@ -1,4 +1,4 @@
-"""The layout of the Python front end (issue 7, "the house"): the physics modules know nothing of
+"""The layout of the Python front end: the physics modules know nothing of
 figures, consoles or commands; the figures nothing of commands; only the command line calls the
 commands. Checked on the import statements of each module."""
 

@@ -1,4 +1,4 @@
-"""The coupled passage (issue 3, items 4-7): static loads, steady curving, independence of the
+"""The coupled passage: static loads, steady curving, independence of the
 moving track window and of the time step, refusal of an unstable step, the results file.
 
 References: the paper (Jin et al., Section 3.1: static wheel load 56 kN, steady curving in the
@@ -56,7 +56,7 @@ def test_steady_curving_in_the_circle_beside_the_paper():
     # without time stepping: the start state of a run begun in the circle, `start_state`), and
     # show the paper's qualitative picture. The paper's numbers (Section 3.1: leading 10 mm,
     # 0.31 deg; trailing 4.7 mm, -0.076 deg) are printed beside ours: with S1002 / UIC60 in place
-    # of its LM / CHN60 and the contact at each patch (issue 7) the leading wheelset runs 19 %
+    # of its LM / CHN60 and the contact at each patch the leading wheelset runs 19 %
     # further out and yaws 35 % more (docs/validation.md "Passage": what moved them).
     sc = _short_curve()
     ds = railcorr.run(sc, table=(12e-3, 121, 20e-3, 9), wear=False)
@@ -100,8 +100,8 @@ def test_steady_curving_in_the_circle_beside_the_paper():
     # of full slip; the trailing high-rail wheel 3 clearly below (< 0.8). Not asserted, written
     # in docs/validation.md "Passage" as disagreements: the leading high-rail wheel 1, whose
     # tread and flange patches are at 0.90 and 0.78 with Shen-Hedrick-Elkins now that their
-    # creepages are taken at their own contact points (issue 7; 1.00 before, at the wrong
-    # point), and the trailing low-rail wheel 4 (0.88).
+    # creepages are taken at their own contact points (1.00 when they were taken at the
+    # wheelset's nominal contact point), and the trailing low-rail wheel 4 (0.88).
     sat = railcorr.passage.creep_saturation(ds, length=15.0, patch="tread")
     flange = railcorr.passage.creep_saturation(ds, length=15.0, patch="flange")
     print(
@@ -299,7 +299,7 @@ def test_measured_roughness_file_of_a_cosine_gives_the_cosine_corrugation(tmp_pa
 
 
 def test_histories_do_not_alias_outside_the_wear_zone():
-    # Issue 7 item 6. Outside the wear zone the histories were sampled every 1 ms without a
+    # Outside the wear zone the histories were once sampled every 1 ms without a
     # filter: the 741 Hz response to the 30 mm corrugation (v / lambda at 80 km/h) appeared at
     # 1000 - 741 = 259 Hz. Now every history is low-pass filtered (flat to 2 kHz) and sampled
     # every 0.2 ms: the spectrum over a stretch outside the wear zone peaks at v / lambda.
@@ -345,7 +345,7 @@ def _hash_of_a_run(threads: int) -> str:
 
 
 def test_same_numbers_on_any_thread_count():
-    # Issue 7 item 8: the same run on 1 and 2 threads gives bitwise the same histories (the
+    # The same run on 1 and 2 threads gives bitwise the same histories (the
     # dense static solve of the start is sequential; parallel work elsewhere is split so that
     # each number is computed whole by one thread).
     assert _hash_of_a_run(1) == _hash_of_a_run(2)
@@ -353,7 +353,7 @@ def test_same_numbers_on_any_thread_count():
 
 @pytest.mark.slow
 def test_a_run_started_in_the_curve_starts_in_steady_curving():
-    # Issue 7 item 9. A run begun inside the circle used to start from the straight-track state
+    # A run begun inside the circle used to start from the straight-track state
     # and carry the start transient into its results (at 60 km/h the trailing wheelset's shift
     # over 96-100 m was -1.7 mm where the full passage has -4.4 mm). It now starts from the
     # quasi-static curving equilibrium of the same model: on the short curve at 60 km/h, the

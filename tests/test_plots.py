@@ -22,8 +22,8 @@ def cli(*args):
 def test_plot_a_run_that_ends_before_the_trailing_wheelset_reaches_the_wear_zone(
     leading_only_passage, tmp_path
 ):
-    # The traceback of issue 11 ("zero-size array to reduction operation fmin"): the leading
-    # wheelset in the wear zone, the trailing one not.
+    # Such a run once ended in a traceback ("zero-size array to reduction operation fmin"):
+    # the leading wheelset in the wear zone, the trailing one not.
     ds = leading_only_passage
     assert ds.attrs["kind"] == "passage"
     assert bool(railcorr.passage.wear_zone_mask(ds, 1).any())
@@ -114,7 +114,7 @@ def test_passage_figures_say_where_the_zones_are_and_which_sleeper(leading_only_
 
 
 def test_receptance_marks_are_named_in_the_legend_never_as_text_on_the_plot():
-    # Issue 11: the names of close natural / pinned-pinned frequencies overlapped on the plot.
+    # Names of close natural / pinned-pinned frequencies written on the plot would overlap.
     ds = railcorr.receptance(
         "jin2006",
         frequencies=np.arange(50.0, 2000.0, 50.0),

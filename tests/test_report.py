@@ -1,4 +1,4 @@
-"""The report (issue 11): `railcorr run` writes a self-contained DIR/report.html that opens in
+"""The report: `railcorr run` writes a self-contained DIR/report.html that opens in
 headless Chromium (Debian's package) with no console errors and no network, with its figures and
 the accelerations table (beside the paper's where the case is the paper's)."""
 

@@ -1,5 +1,5 @@
 """The summary compares with the paper only where the case is the paper's, in railcorr's signs
-(issue 11: a 60 km/h run printed the paper's 80 km/h rows and "f_B ~ 740 Hz")."""
+(a 60 km/h run must not print the paper's 80 km/h rows, nor its "f_B ~ 740 Hz")."""
 
 import railcorr
 from railcorr import paper

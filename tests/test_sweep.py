@@ -1,4 +1,4 @@
-"""Sweeps on Dask (issue 11, "Sweeps of any kind"): a sweep of passages on a local cluster of 2
+"""Sweeps on Dask (of any kind of point): a sweep of passages on a local cluster of 2
 workers equals the same points run one by one; a sweep killed midway and run again gives the
 same dataset, without running its finished points again; a failing point is recorded and the
 others go on; a bad sweep file is refused with one line before anything runs."""
@@ -78,7 +78,7 @@ xr.concat(parts, "point").to_netcdf(sys.argv[1], engine="h5netcdf")
 def one_by_one(tmp_path_factory):
     """The six points run one after the other in a fresh process, reduced as the sweep does.
     One rayon thread there and on the sweep's workers: the engine's parallel parts do not yet
-    give bitwise the same sums from run to run on several threads (issue 7, item 8); on one
+    give bitwise the same sums from run to run on several threads; on one
     thread they do, so the comparison can be exact."""
     f = tmp_path_factory.mktemp("one_by_one") / "points.nc"
     env = {**os.environ, "RAYON_NUM_THREADS": "1"}

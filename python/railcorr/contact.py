@@ -335,7 +335,8 @@ def solve(
     ``max_iterations`` returns ``converged=False`` and warns. spin_offset (-): where along the
     step the spin's rigid slip is evaluated, as a fraction of the step (default 1/6, CONTACT's
     discretisation; 1/2 the midpoint, which closes the discrete energy balance exactly).
-    solver: "cg" (FFT-based CG, issue 9) or "gauss-seidel" (the previous line solver).
+    solver: "cg" (conjugate gradients with FFT products of the influence coefficients) or
+    "gauss-seidel" (the line solver it replaced, kept for comparison).
     """
     if method not in ("kalker", "fastsim"):
         raise RailcorrError(f"method = {method!r}: allowed 'kalker' or 'fastsim'")
