@@ -6,6 +6,7 @@ from pathlib import Path
 
 import pytest
 import railcorr
+from conftest import stand_in_for
 from railcorr import checkpoint
 from railcorr.checkpoint import Checkpoint
 from railcorr.errors import RailcorrError
@@ -103,6 +104,7 @@ def test_atomic_write_leaves_the_old_file_when_the_write_fails(tmp_path, monkeyp
     p = tmp_path / "x.bin"
     checkpoint.atomic_write(p, b"old")
 
+    @stand_in_for(os.replace)
     def boom(*a, **k):
         raise OSError("disk full")
 

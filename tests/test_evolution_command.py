@@ -240,3 +240,18 @@ def test_the_evolution_sweep_kind_runs_and_reduces_a_point(stand_in, tmp_path):
                 "grid": {"operation.speed": [22.0]},
             }
         )
+
+
+def test_the_stand_in_takes_only_what_the_engine_takes():
+    # stand_in_for binds every call to _core.Evolution's own signatures
+    e = StandIn("{}", start=1.0)
+    with pytest.raises(TypeError):
+        e.run_passage(progress=None, progress_every=2000)
+    with pytest.raises(TypeError):
+        StandIn("{}", passages=3)
+    with pytest.raises(AssertionError, match="lacks"):
+
+        @stand_in_for(_core.Evolution)
+        class Partial:
+            def run_passage(self, progress=None):
+                return {}
