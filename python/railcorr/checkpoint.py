@@ -1,5 +1,5 @@
-"""Checkpoints of ``railcorr run``: what a killed run needs to continue where it stopped and give
-the numbers an uninterrupted run gives.
+"""Checkpoints of ``railcorr run`` and of ``railcorr.evolve(..., checkpoint_dir=DIR)``: what a
+killed run needs to continue where it stopped and give the numbers an uninterrupted run gives.
 
 A run directory holds ``checkpoint.bin`` next to its results. It is rewritten after every
 passage (and once before the first), always through a temporary file that is flushed, fsynced
