@@ -48,6 +48,7 @@ def test_receptance_command_writes_the_contract(tmp_path):
     assert (out / "receptance_lateral.png").stat().st_size > 10_000
 
 
+@pytest.mark.slow
 def test_plot_redraws_a_receptance_file_and_refuses_others(tmp_path):
     scen = tmp_path / "small.toml"
     scen.write_text(

@@ -150,6 +150,7 @@ def run(scen, out, resume=None, passages=None, **kw):
     )
 
 
+@pytest.mark.slow
 def test_an_evolution_is_checkpointed_after_every_passage_and_gathered(stand_in, scen, tmp_path):
     ds = run(scen, tmp_path)
     assert ds.attrs["kind"] == "evolution" and ds.sizes["passage"] == 3
@@ -165,6 +166,7 @@ def test_an_evolution_is_checkpointed_after_every_passage_and_gathered(stand_in,
     np.testing.assert_array_equal(p1["wear_depth"], back["wear_depth"].sel(passage=1))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("at", [(2, 1), (1, 1)])
 def test_sigint_inside_a_passage_keeps_the_done_ones_and_resume_gives_the_same(
     stand_in, scen, ref, tmp_path, at
@@ -198,6 +200,7 @@ def test_sigint_inside_a_passage_keeps_the_done_ones_and_resume_gives_the_same(
     assert len(stand_in.calls) == n
 
 
+@pytest.mark.slow
 def test_a_finished_evolution_is_continued_for_more_passages(stand_in, scen, ref, tmp_path):
     run(scen, tmp_path / "b")
     ds = run(None, None, resume=tmp_path / "b", passages=4, start=None, end=None, table=None)

@@ -182,6 +182,7 @@ def test_the_summary_gives_the_wear_per_passage_and_the_load_first_and_last(evo)
     assert "paper" not in text
 
 
+@pytest.mark.slow
 def test_plot_draws_an_evolution_file_by_its_kind(evo, tmp_path):
     p = write_netcdf(evo, tmp_path / "results.nc")
     r = subprocess.run(
@@ -194,6 +195,7 @@ def test_plot_draws_an_evolution_file_by_its_kind(evo, tmp_path):
         assert (tmp_path / "f" / f"{name}.png").stat().st_size > 10_000
 
 
+@pytest.mark.slow
 def test_the_report_of_an_evolution_holds_its_summary_tables_and_figures(evo, tmp_path):
     from railcorr.report import write_report
 

@@ -15,6 +15,8 @@ import railcorr
 import xarray as xr
 from railcorr import checkpoint
 
+pytestmark = pytest.mark.slow  # real evolutions in processes: 13-22 s a test
+
 RANGE = ("--start", "9.0", "--end", "12.0")
 """The bogie from 9 m to 12 m: both wheelsets cross the 60 mm wear zone at 10.5-10.56 m."""
 

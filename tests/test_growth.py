@@ -229,6 +229,7 @@ which converges with the grid (W_lin full vs half, wheels 1-4: 1.8/0.9/4.4/16.5 
 0.7/1.1/2.4/4.6 % on 0.6 mm, measured before the contact code's speed-up)."""
 
 
+@pytest.mark.slow
 def test_halving_the_roughness_halves_the_undulatory_wear_it_causes(linear):
     # Linearity of W_lin = (W(+R) - W(-R)) / 2 along the rail (seed 1 at full and half the
     # amplitude: level - 6.02 dB, the same phases and wavenumbers; the 0.6 mm grid FINE): the
@@ -267,6 +268,7 @@ def _transfer(ds, wheel_from, wheel_to, j):
     return float(c[0].real / rr[0])
 
 
+@pytest.mark.slow
 def test_a_single_wavelength_grows_at_the_rate_of_its_band_in_the_spectrum(runs):
     # One cosine on each rail (near LAMBDA_HIGH on the high rail, wheels 1 and 3; near LAMBDA on
     # the low one, wheels 2 and 4), at k -+ pi / (2 l_b) (wheelbase_step): the mean of the two
@@ -324,6 +326,7 @@ def test_a_single_wavelength_grows_at_the_rate_of_its_band_in_the_spectrum(runs)
     assert not bad, bad
 
 
+@pytest.mark.slow
 def test_the_growth_file_is_drawn_and_reported(runs, tmp_path):
     from railcorr import plots
     from railcorr.commands.plot import plot_command
@@ -356,6 +359,7 @@ def _cli(*args):
     )
 
 
+@pytest.mark.slow
 def test_the_growth_command_writes_the_spectrum_report_and_redraws(tmp_path):
     # `railcorr growth` end to end on small() (one seed, +R and -R: 2 passages, the receptance
     # for the marks): growth.nc of kind "growth", the report, and `railcorr plot` redraws it.
@@ -412,6 +416,7 @@ def test_the_growth_command_refuses_bad_input_in_one_line(tmp_path, old, new, me
     assert "Traceback" not in r.stderr
 
 
+@pytest.mark.slow
 def test_runs_side_by_side_give_bitwise_the_runs_one_after_another():
     # growth(workers=2) runs +R and -R at once (threads: the engine releases the GIL; each run
     # its own engine, the contact table built once and shared): every variable bitwise that of
@@ -425,6 +430,7 @@ def test_runs_side_by_side_give_bitwise_the_runs_one_after_another():
         growth(small(), seeds=[1], workers=0, **RANGE)
 
 
+@pytest.mark.slow
 def test_ctrl_c_stops_the_runs_side_by_side_without_a_traceback(tmp_path):
     # `railcorr growth` with its two runs side by side (the default on 2 cores or more), 20
     # passages each (minutes): SIGINT a few seconds in (engines being built or running) stops

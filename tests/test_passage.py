@@ -242,6 +242,7 @@ def test_progress_callback_is_called_and_can_stop_the_run():
     assert float(ds["distance"].max()) < 2.4
 
 
+@pytest.mark.slow
 def test_wheelset_acceleration_falls_with_the_corrugation_wavelength():
     # Paper, Section 3.1: at 0.01 mm depth "the wheelset acceleration at 200 mm wavelength is
     # about 1/10 of that at 30 mm". Short runs (1.4 m) on a 0.5 m tangent then the corrugation,
@@ -344,6 +345,7 @@ def _hash_of_a_run(threads: int) -> str:
     return out.stdout.strip()
 
 
+@pytest.mark.slow
 def test_same_numbers_on_any_thread_count():
     # The same run on 1 and 2 threads gives bitwise the same histories (the
     # dense static solve of the start is sequential; parallel work elsewhere is split so that
@@ -371,6 +373,7 @@ def test_a_run_started_in_the_curve_starts_in_steady_curving():
         assert abs(a - b) < 0.1
 
 
+@pytest.mark.slow
 def test_progress_every_is_honoured_in_a_run_with_wear_or_refused_in_one_line():
     # A run with wear goes through the wear engine, which calls back every WEAR_PROGRESS_EVERY
     # time steps: a multiple of it is honoured (every k-th call), any other interval refused.

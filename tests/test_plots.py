@@ -19,6 +19,7 @@ def cli(*args):
     )
 
 
+@pytest.mark.slow
 def test_plot_a_run_that_ends_before_the_trailing_wheelset_reaches_the_wear_zone(
     leading_only_passage, tmp_path
 ):
@@ -46,6 +47,7 @@ def test_plot_a_run_that_ends_before_the_trailing_wheelset_reaches_the_wear_zone
     assert np.isfinite(tab["vertical"][0]) and np.isnan(tab["vertical"][1])
 
 
+@pytest.mark.slow
 def test_a_run_outside_the_wear_zone_draws_what_it_holds_and_says_why_not_the_rest(tmp_path):
     ds = railcorr.run(near_wear_zone(), start=0.3, end=0.5, table=SMALL_TABLE)
     figs = plots.figures(ds)
@@ -74,6 +76,7 @@ def test_plot_refuses_a_file_railcorr_did_not_write_with_one_line(tmp_path):
     assert r.returncode == 2 and "no such results file" in r.stderr
 
 
+@pytest.mark.slow
 def test_every_file_railcorr_writes_says_its_kind_and_plot_draws_it(tmp_path):
     # contact.nc (and sweep.nc: tests/test_sweep.py) were "not a railcorr results file".
     case = tmp_path / "case.toml"

@@ -80,6 +80,7 @@ def reference(scen, tmp_path_factory):
     return out / "results.nc"
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("sig, code", [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
 def test_a_signal_stops_the_passage_keeps_it_and_resume_gives_the_same_numbers(
     scen, reference, tmp_path, sig, code
@@ -110,6 +111,7 @@ def test_a_signal_stops_the_passage_keeps_it_and_resume_gives_the_same_numbers(
     assert r.returncode == 0 and "nothing to resume" in r.stdout
 
 
+@pytest.mark.slow
 def test_kill_9_at_any_moment_then_resume_gives_the_same_numbers(scen, reference, tmp_path):
     out = tmp_path / "out"
     p = start("run", str(scen), "-o", str(out), *RANGE)
@@ -123,6 +125,7 @@ def test_kill_9_at_any_moment_then_resume_gives_the_same_numbers(scen, reference
     same_results(reference, out / "results.nc")
 
 
+@pytest.mark.slow
 def test_resume_of_another_scenario_version_or_a_corrupt_checkpoint_is_refused(
     scen, reference, tmp_path
 ):
