@@ -44,6 +44,7 @@ def without_wear():
     return railcorr.run(small(), **RANGE, wear=False)
 
 
+@pytest.mark.slow
 def test_the_histories_with_wear_are_bitwise_those_without(with_wear, without_wear):
     a, b = with_wear, without_wear
     assert a.attrs["kind"] == b.attrs["kind"] == "passage"
@@ -57,6 +58,7 @@ def test_the_histories_with_wear_are_bitwise_those_without(with_wear, without_we
     assert b.attrs["wear_note"].startswith("no wear computed: not asked for (wear=False")
 
 
+@pytest.mark.slow
 def test_the_wear_is_that_of_the_first_passage_of_an_evolution(with_wear):
     # The same variables, dimensions and numbers as an evolution file's first passage.
     evo = railcorr.evolve(small(), passages=1, **RANGE)
@@ -82,6 +84,7 @@ def test_the_wear_is_that_of_the_first_passage_of_an_evolution(with_wear):
         )
 
 
+@pytest.mark.slow
 def test_the_summary_and_figures_hold_the_wear(with_wear):
     s = passage_summary(with_wear)
     text = "\n".join(s.text())
@@ -144,6 +147,7 @@ def command_run(scen, tmp_path_factory):
     return out, r.stdout
 
 
+@pytest.mark.slow
 def test_the_command_writes_the_wear_and_no_wear_opts_out(scen, command_run, tmp_path):
     out, stdout = command_run
     assert "stick share of the contact area" in stdout
@@ -163,6 +167,7 @@ def test_the_command_writes_the_wear_and_no_wear_opts_out(scen, command_run, tmp
     assert "--no-wear with --passages = 2: an evolution is the wear of its passages" in r.stderr
 
 
+@pytest.mark.slow
 def test_ctrl_c_inside_the_passage_then_resume_gives_the_uninterrupted_run(
     scen, command_run, tmp_path
 ):

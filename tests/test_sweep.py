@@ -115,6 +115,7 @@ def _assert_equals_one_by_one(ds: xr.Dataset, ref) -> None:
     assert fl[0] < fl[1] < fl[2]
 
 
+@pytest.mark.slow
 def test_sweep_on_two_workers_equals_the_points_run_one_by_one(
     tmp_path, one_by_one, one_rayon_thread
 ):
@@ -139,6 +140,7 @@ def test_sweep_on_two_workers_equals_the_points_run_one_by_one(
     assert (tmp_path / "figs" / "sweep_normal_load_fluctuation.png").stat().st_size > 10_000
 
 
+@pytest.mark.slow
 def test_a_killed_sweep_run_again_gives_the_same_dataset(tmp_path, one_by_one, one_rayon_thread):
     path = _files(tmp_path)
     out = tmp_path / "out"
