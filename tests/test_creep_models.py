@@ -16,6 +16,9 @@ from railcorr import contact, geometry
 
 G, NU, MU = 7.8125e10, 0.3, 0.3
 MODELS = ("shen-hedrick-elkins", "fastsim", "kalker-table")
+EACH_MODEL = [pytest.param(m, marks=pytest.mark.slow) if m == "kalker-table" else m for m in MODELS]
+"""The models as test parameters: the table's are slow, for it is built on first use (1-4 minutes
+on two cores) in the test run's own cache (tests/conftest.py)."""
 # Allowed deviation from Table E3 at small creepage: SHE and FASTSIM reproduce it by
 # construction; the table is its solver's linear theory (10/20 elements, Richardson), within
 # 3 % of Table E3 for C11, C22 and 6 % for C23 (docs/validation.md).
@@ -30,7 +33,7 @@ def forces(model, xi=0.0, eta=0.0, phi=0.0, n=4.1e4, a=5e-3, b=4e-3):
     return geometry.creep_forces(xi, eta, phi, n, a, b, G, NU, MU, model=model)
 
 
-@pytest.mark.parametrize("model", MODELS)
+@pytest.mark.parametrize("model", EACH_MODEL)
 def test_small_creepage_is_kalker_linear(model):
     a, b = 5e-3, 4e-3
     c11, c22, c23, _ = contact.kalker_coefficients(a / b, NU)
@@ -43,7 +46,7 @@ def test_small_creepage_is_kalker_linear(model):
     assert f["fy"] == pytest.approx(-G * a * b * c * c23 * 100 * tiny, rel=tol_s)
 
 
-@pytest.mark.parametrize("model", MODELS)
+@pytest.mark.parametrize("model", EACH_MODEL)
 def test_full_slip_and_antisymmetry(model):
     n = 4.1e4
     for cr in [(0.05, 0.0, 0.0), (0.0, -0.05, 0.0), (0.03, 0.04, 0.0)]:
@@ -69,7 +72,7 @@ GAUGE = (1.897e-4, 7.157e-5)
 FLANGE = (3.304e-4, 1.427e-5)
 
 
-def issue_gauge_corner():
+def gauge_corner_patch():
     n, phi = 41e3, 1.0
     a, b = (u * n ** (1 / 3) for u in GAUGE)
     c11, c22, c23, _ = contact.kalker_coefficients(a / b, NU)
@@ -88,7 +91,7 @@ def patch(units, n, xi, eta, phi):
 
 
 PATCHES = {
-    "gauge corner (issue)": issue_gauge_corner(),
+    "gauge corner (saturated)": gauge_corner_patch(),
     "gauge corner (run)": patch(GAUGE, 62.6e3, -2.73e-3, 4.98e-3, 1.056),
     "flange (eta 2.0e-3)": patch(FLANGE, 11.2e3, 0.0, 2.0e-3, math.sin(1.167) / 0.4743),
     "flange (eta 1.7e-2)": patch(FLANGE, 11.2e3, 0.0, 1.7e-2, math.sin(1.167) / 0.4743),
@@ -99,8 +102,9 @@ def normalised(f, n, a, b):
     return (f["fx"] / (MU * n), f["fy"] / (MU * n), f["mz"] / (MU * n * math.sqrt(a * b)))
 
 
+@pytest.mark.slow  # the table (EACH_MODEL)
 @pytest.mark.parametrize("name", PATCHES)
-def test_models_against_the_exact_solver_at_the_issue_patches(name):
+def test_models_against_the_exact_solver_at_the_passage_patches(name):
     xi, eta, phi, n, a, b = PATCHES[name]
     args = (xi, eta, phi, n, a, b, G, NU, MU)
     exact = normalised(geometry.creep_forces_exact(*args), n, a, b)
