@@ -49,9 +49,10 @@ def run(
     curve; ``attrs['start_state']`` says which). ``shift_lead``: the track window is moved when
     the bogie is this many sleeper spans past its centre. ``table``: contact-geometry table
     (half range of lateral shift m, points, half range of yaw rad, points).
-    ``progress(fraction, s_bogie)`` is called every ``progress_every`` steps; returning False
-    stops the run early (the Dataset then has ``attrs['interrupted'] = 1``). Options left None
-    take the engine's defaults.
+    ``progress(fraction, s_bogie)`` is called every ``progress_every`` steps (in a run with wear
+    a multiple of ``railcorr.evolution.WEAR_PROGRESS_EVERY``, the wear engine's interval; any
+    other is refused); returning False stops the run early (the Dataset then has
+    ``attrs['interrupted'] = 1``). Options left None take the engine's defaults.
 
     ``wear`` (default True): a run in which every wheel crosses the whole wear zone also solves
     the transient rolling contact there and gives the wear of this passage (paper Section 3.1,
