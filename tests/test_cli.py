@@ -13,7 +13,13 @@ def cli(*args, check=True):
     )
 
 
-@pytest.mark.parametrize("command", ["run", "receptance", "contact", "config", "plot", "sweep"])
+def _commands() -> list[str]:
+    from railcorr.cli import app
+
+    return sorted(c.name or c.callback.__name__ for c in app.registered_commands)
+
+
+@pytest.mark.parametrize("command", _commands())
 def test_every_command_has_help(command):
     out = cli(command, "--help").stdout
     assert "Usage" in out
@@ -42,6 +48,7 @@ def test_receptance_command_writes_the_contract(tmp_path):
     assert (out / "receptance_lateral.png").stat().st_size > 10_000
 
 
+@pytest.mark.slow
 def test_plot_redraws_a_receptance_file_and_refuses_others(tmp_path):
     scen = tmp_path / "small.toml"
     scen.write_text(
@@ -54,3 +61,20 @@ def test_plot_redraws_a_receptance_file_and_refuses_others(tmp_path):
     r = cli("plot", str(tmp_path / "missing.nc"), check=False)
     assert r.returncode == 2 and "no such results file" in r.stderr
     assert "Traceback" not in r.stderr
+
+
+def test_sweep_refuses_workers_with_a_scheduler_in_one_line(tmp_path):
+    # --workers sizes the local cluster that --scheduler replaces: both given is an error, before
+    # the sweep file is even read (it does not exist here).
+    r = cli(
+        "sweep",
+        str(tmp_path / "none.toml"),
+        "--workers",
+        "2",
+        "--scheduler",
+        "tcp://h:8786",
+        check=False,
+    )
+    assert r.returncode == 2 and "Traceback" not in r.stderr
+    assert "--workers 2 and --scheduler tcp://h:8786" in r.stderr
+    assert r.stderr.strip().count("\n") == 0

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 import railcorr
 import xarray as xr
-from railcorr import _core
+from conftest import stand_in_for
 from railcorr.errors import RailcorrError
 from railcorr.growth import (
     MIN_WAVELENGTHS,
@@ -119,10 +119,6 @@ def test_a_measured_file_excites_only_the_bands_it_has_content_in(tmp_path):
 
 # ---------------------------------------------------------------- the engine
 
-needs_engine = pytest.mark.skipif(
-    not hasattr(_core, "Evolution"), reason="this build has no wear engine (_core.Evolution)"
-)
-
 RANGE = {"start": 98.5, "end": 101.8}
 """Bogie from 98.5 m to 101.8 m (started in steady curving): both wheelsets cross the 0.25 m wear
 zone at 100-100.25 m, 10 m into the circular curve (R 300 m). There the leading wheels slide
@@ -141,7 +137,7 @@ pair of runs checks every wheel and shows each rail's response to the other rail
 
 FINE = {"grid_nx": 31, "grid_ny": 59, "grid_dx": 0.6e-3, "grid_dy": 0.6e-3}
 """The contact grid of the engine's checks (0.6 mm): on the 1.2 mm grid the trailing, partly
-sticking wheels' stick/slip boundary moves by whole elements (helper growth-2: wheel 4 deviates
+sticking wheels' stick/slip boundary moves by whole elements (measured: wheel 4 deviates
 16.5 % from linearity there), and the spectrum's band for wheel 4 lies 26 % beyond the single
 wavelength's, 4 standard errors of 8 seeds (the broadband roughness, larger, moves the boundary
 more): on 0.6 mm the two agree to 2 % (docs/validation.md "Growth-rate spectrum")."""
@@ -228,12 +224,12 @@ def _along(ds, v, seed=0):
 LINEARITY = 0.05
 """Tolerance of the linearity check (rms relative): the odd-order terms left in W_lin are O(R^2)
 relative; the dynamics' inputs (loads, creepages) show them below 0.5 % at this roughness,
-shrinking x4 per halving (helper growth-2); the rest is the contact grid's element discreteness,
+shrinking x4 per halving (measured); the rest is the contact grid's element discreteness,
 which converges with the grid (W_lin full vs half, wheels 1-4: 1.8/0.9/4.4/16.5 % on 1.2 mm,
-0.7/1.1/2.4/4.6 % on 0.6 mm, growth-2, before the contact code's speed-up)."""
+0.7/1.1/2.4/4.6 % on 0.6 mm, measured before the contact code's speed-up)."""
 
 
-@needs_engine
+@pytest.mark.slow
 def test_halving_the_roughness_halves_the_undulatory_wear_it_causes(linear):
     # Linearity of W_lin = (W(+R) - W(-R)) / 2 along the rail (seed 1 at full and half the
     # amplitude: level - 6.02 dB, the same phases and wavenumbers; the 0.6 mm grid FINE): the
@@ -272,7 +268,7 @@ def _transfer(ds, wheel_from, wheel_to, j):
     return float(c[0].real / rr[0])
 
 
-@needs_engine
+@pytest.mark.slow
 def test_a_single_wavelength_grows_at_the_rate_of_its_band_in_the_spectrum(runs):
     # One cosine on each rail (near LAMBDA_HIGH on the high rail, wheels 1 and 3; near LAMBDA on
     # the low one, wheels 2 and 4), at k -+ pi / (2 l_b) (wheelbase_step): the mean of the two
@@ -330,7 +326,7 @@ def test_a_single_wavelength_grows_at_the_rate_of_its_band_in_the_spectrum(runs)
     assert not bad, bad
 
 
-@needs_engine
+@pytest.mark.slow
 def test_the_growth_file_is_drawn_and_reported(runs, tmp_path):
     from railcorr import plots
     from railcorr.commands.plot import plot_command
@@ -363,7 +359,7 @@ def _cli(*args):
     )
 
 
-@needs_engine
+@pytest.mark.slow
 def test_the_growth_command_writes_the_spectrum_report_and_redraws(tmp_path):
     # `railcorr growth` end to end on small() (one seed, +R and -R: 2 passages, the receptance
     # for the marks): growth.nc of kind "growth", the report, and `railcorr plot` redraws it.
@@ -420,7 +416,7 @@ def test_the_growth_command_refuses_bad_input_in_one_line(tmp_path, old, new, me
     assert "Traceback" not in r.stderr
 
 
-@needs_engine
+@pytest.mark.slow
 def test_runs_side_by_side_give_bitwise_the_runs_one_after_another():
     # growth(workers=2) runs +R and -R at once (threads: the engine releases the GIL; each run
     # its own engine, the contact table built once and shared): every variable bitwise that of
@@ -434,7 +430,7 @@ def test_runs_side_by_side_give_bitwise_the_runs_one_after_another():
         growth(small(), seeds=[1], workers=0, **RANGE)
 
 
-@needs_engine
+@pytest.mark.slow
 def test_ctrl_c_stops_the_runs_side_by_side_without_a_traceback(tmp_path):
     # `railcorr growth` with its two runs side by side (the default on 2 cores or more), 20
     # passages each (minutes): SIGINT a few seconds in (engines being built or running) stops
@@ -489,6 +485,7 @@ def test_a_failing_run_stops_the_others_and_its_error_is_the_one_said(monkeypatc
     gmod = importlib.import_module("railcorr.growth")
     seen = []
 
+    @stand_in_for(gmod.evolve)
     def fake_evolve(s, passages, progress=None, **kw):
         if "minus" in s.to_dict()["roughness"]["file_low"]:
             time.sleep(0.2)

@@ -19,11 +19,12 @@ def cli(*args):
     )
 
 
+@pytest.mark.slow
 def test_plot_a_run_that_ends_before_the_trailing_wheelset_reaches_the_wear_zone(
     leading_only_passage, tmp_path
 ):
-    # The traceback of issue 11 ("zero-size array to reduction operation fmin"): the leading
-    # wheelset in the wear zone, the trailing one not.
+    # Such a run once ended in a traceback ("zero-size array to reduction operation fmin"):
+    # the leading wheelset in the wear zone, the trailing one not.
     ds = leading_only_passage
     assert ds.attrs["kind"] == "passage"
     assert bool(railcorr.passage.wear_zone_mask(ds, 1).any())
@@ -46,6 +47,7 @@ def test_plot_a_run_that_ends_before_the_trailing_wheelset_reaches_the_wear_zone
     assert np.isfinite(tab["vertical"][0]) and np.isnan(tab["vertical"][1])
 
 
+@pytest.mark.slow
 def test_a_run_outside_the_wear_zone_draws_what_it_holds_and_says_why_not_the_rest(tmp_path):
     ds = railcorr.run(near_wear_zone(), start=0.3, end=0.5, table=SMALL_TABLE)
     figs = plots.figures(ds)
@@ -74,6 +76,7 @@ def test_plot_refuses_a_file_railcorr_did_not_write_with_one_line(tmp_path):
     assert r.returncode == 2 and "no such results file" in r.stderr
 
 
+@pytest.mark.slow
 def test_every_file_railcorr_writes_says_its_kind_and_plot_draws_it(tmp_path):
     # contact.nc (and sweep.nc: tests/test_sweep.py) were "not a railcorr results file".
     case = tmp_path / "case.toml"
@@ -114,7 +117,7 @@ def test_passage_figures_say_where_the_zones_are_and_which_sleeper(leading_only_
 
 
 def test_receptance_marks_are_named_in_the_legend_never_as_text_on_the_plot():
-    # Issue 11: the names of close natural / pinned-pinned frequencies overlapped on the plot.
+    # Names of close natural / pinned-pinned frequencies written on the plot would overlap.
     ds = railcorr.receptance(
         "jin2006",
         frequencies=np.arange(50.0, 2000.0, 50.0),
@@ -130,8 +133,20 @@ def test_receptance_marks_are_named_in_the_legend_never_as_text_on_the_plot():
         assert "pinned-pinned" in legend and "natural frequencies" in legend
 
 
-@pytest.mark.parametrize(
-    "kind", ["passage", "receptance", "contact", "geometry", "sweep", "evolution"]
-)
-def test_every_kind_has_a_figure_module(kind):
-    assert kind in plots.MODULES
+@pytest.mark.parametrize("kind", sorted(KINDS))
+def test_every_kind_has_a_figure_module_and_a_title(kind):
+    import importlib
+
+    module = importlib.import_module(KINDS[kind].figures)
+    assert callable(module.figures), kind
+    assert KINDS[kind].title.startswith("railcorr "), kind
+
+
+def test_every_figure_module_serves_a_kind():
+    # a module of railcorr/plots that no kind names cannot be reached by `railcorr plot` or
+    # the report
+    import pathlib
+
+    names = {p.stem for p in pathlib.Path(plots.__file__).parent.glob("*.py")}
+    served = {KINDS[k].figures.rsplit(".", 1)[1] for k in KINDS}
+    assert names - {"__init__", "base"} == served

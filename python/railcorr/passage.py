@@ -16,7 +16,7 @@ import xarray as xr
 from railcorr import _core
 from railcorr.errors import RailcorrError
 from railcorr.results import profile_note, stamp
-from railcorr.scenario import Scenario, load_scenario
+from railcorr.scenario import Scenario, load_scenario, track_length, wear_zone
 
 G = 9.81
 """Gravity used to express accelerations in g, as in the paper's Table 3 (m/s^2)."""
@@ -49,9 +49,10 @@ def run(
     curve; ``attrs['start_state']`` says which). ``shift_lead``: the track window is moved when
     the bogie is this many sleeper spans past its centre. ``table``: contact-geometry table
     (half range of lateral shift m, points, half range of yaw rad, points).
-    ``progress(fraction, s_bogie)`` is called every ``progress_every`` steps; returning False
-    stops the run early (the Dataset then has ``attrs['interrupted'] = 1``). Options left None
-    take the engine's defaults.
+    ``progress(fraction, s_bogie)`` is called every ``progress_every`` steps (in a run with wear
+    a multiple of ``railcorr.evolution.WEAR_PROGRESS_EVERY``, the wear engine's interval; any
+    other is refused); returning False stops the run early (the Dataset then has
+    ``attrs['interrupted'] = 1``). Options left None take the engine's defaults.
 
     ``wear`` (default True): a run in which every wheel crosses the whole wear zone also solves
     the transient rolling contact there and gives the wear of this passage (paper Section 3.1,
@@ -96,11 +97,6 @@ def run(
     return ds
 
 
-def _track_length(sc: Scenario) -> float:
-    c = sc["curve"]
-    return c["tangent_length"] + c["transition_length"] + c["circular_length"]
-
-
 def crosses_wear_zone(
     sc: Scenario, start: float | None = None, end: float | None = None
 ) -> str | None:
@@ -111,9 +107,8 @@ def crosses_wear_zone(
     past it. Otherwise why not, in words."""
     lt = sc["vehicle"]["half_wheelbase"]
     s0 = lt if start is None else float(start)
-    s1 = _track_length(sc) - lt if end is None else float(end)
-    z0 = sc["curve"]["tangent_length"] + sc["wear"]["zone_start"]
-    z1 = z0 + sc["wear"]["zone_length"]
+    s1 = track_length(sc) - lt if end is None else float(end)
+    z0, z1 = wear_zone(sc)
     margin = 0.5 * sc["contact"]["grid_nx"] * sc["contact"]["grid_dx"]
     zone = f"the wear zone ({z0:g}–{z1:g} m)"
     if s1 + lt < z0:
@@ -139,7 +134,7 @@ def _run_with_wear(sc, start, end, shift_lead, table, progress, progress_every) 
     from railcorr.evolution import Engine, add_wear_of_single_passage
 
     lt = sc["vehicle"]["half_wheelbase"]
-    stop = _track_length(sc) - lt if end is None else float(end)
+    stop = track_length(sc) - lt if end is None else float(end)
     try:
         eng = Engine.new(sc, start=start, end=stop, table=table, shift_lead=shift_lead)
         r = eng.run_passage(progress=progress, progress_every=progress_every)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -33,17 +34,27 @@ def profile_note(scenario: str | Scenario) -> str:
     return f"{head}; wheel: {w['source']}; rail: {r['source']}"
 
 
-KINDS = ("passage", "receptance", "contact", "sweep", "evolution", "growth")
-"""What a results file holds, in its ``kind`` attribute; ``railcorr plot`` chooses by it."""
+@dataclass(frozen=True)
+class ResultKind:
+    """One kind of results file (its ``kind`` attribute)."""
 
-TITLES = {
-    "passage": "railcorr passage",
-    "receptance": "railcorr track receptance",
-    "contact": "railcorr rolling contact",
-    "sweep": "railcorr sweep",
-    "evolution": "railcorr evolution",
-    "growth": "railcorr growth-rate spectrum",
+    title: str
+    """The file's ``title`` attribute and the heading of its report."""
+    figures: str
+    """The module of its figures (``railcorr.plots``): a function ``figures(ds) -> Figures``."""
+
+
+KINDS: dict[str, ResultKind] = {
+    "passage": ResultKind("railcorr passage", "railcorr.plots.passage"),
+    "receptance": ResultKind("railcorr track receptance", "railcorr.plots.receptance"),
+    "contact": ResultKind("railcorr rolling contact", "railcorr.plots.contact"),
+    "sweep": ResultKind("railcorr sweep", "railcorr.plots.sweep"),
+    "evolution": ResultKind("railcorr evolution", "railcorr.plots.evolution"),
+    "growth": ResultKind("railcorr growth-rate spectrum", "railcorr.plots.growth"),
 }
+"""What a results file can hold, by its ``kind`` attribute: the one list the files, the figures
+(``railcorr.plots``), the report and ``railcorr plot`` read. A new kind is one line here and
+its figure module."""
 
 
 def stamp(ds: xr.Dataset, scenario, kind: str) -> xr.Dataset:
@@ -53,7 +64,7 @@ def stamp(ds: xr.Dataset, scenario, kind: str) -> xr.Dataset:
     ds.attrs.update(
         {
             "kind": kind,
-            "title": TITLES.get(kind, f"railcorr {kind}"),
+            "title": KINDS[kind].title,
             "railcorr_version": _core.__version__,
             "conventions": "SI units (attrs['units'] per variable); x forward, y right, z down",
             "source": "railcorr, after Jin et al., 3-D train-track model for rail corrugation",
@@ -71,21 +82,15 @@ def stamp(ds: xr.Dataset, scenario, kind: str) -> xr.Dataset:
 
 
 def kind_of(ds: xr.Dataset, path: str | Path = "") -> str:
-    """The kind of a railcorr results file (its ``kind`` attribute; files written before the
-    attribute existed are recognised by their title). One-line error if it is none."""
+    """The kind of a railcorr results file: its ``kind`` attribute, one of ``KINDS``. One-line
+    error if it is none."""
     kind = str(ds.attrs.get("kind", ""))
-    title = str(ds.attrs.get("title", ""))
-    if title == TITLES["sweep"]:
-        return "sweep"  # early sweep files held the sweep's kind in `kind`
     if kind in KINDS:
         return kind
-    by_title = {v: k for k, v in TITLES.items()}
-    if title in by_title:
-        return by_title[title]
     where = f"{path}: " if path else ""
     raise RailcorrError(
-        f"{where}not a railcorr results file (attribute kind = {kind!r}, title = {title!r}; "
-        "railcorr writes kind = " + ", ".join(KINDS) + ")"
+        f"{where}not a railcorr results file (attribute kind = {kind!r}; railcorr writes "
+        "kind = " + ", ".join(KINDS) + ")"
     )
 
 
