@@ -9,8 +9,18 @@ import json
 import bitwise_cases
 import pytest
 
+# the growth spectrum (~8 s) and the exact creep table (built on first use in a fresh cache, 1-4
+# min) are slow; the other three run in a few seconds
+SLOW = {"creep_models", "growth"}
 
-@pytest.mark.parametrize("case", sorted(bitwise_cases.CASES))
+
+@pytest.mark.parametrize(
+    "case",
+    [
+        pytest.param(c, marks=pytest.mark.slow) if c in SLOW else c
+        for c in sorted(bitwise_cases.CASES)
+    ],
+)
 def test_bitwise_the_same_as_recorded(case):
     recorded = json.loads((bitwise_cases.DATA / f"{case}.json").read_text())
     now = {k: bitwise_cases.fingerprint(ds) for k, ds in bitwise_cases.CASES[case]().items()}

@@ -82,10 +82,7 @@ class Material:
         for name, v in (("nu1", nu1), ("nu2", nu2)):
             if not (math.isfinite(v) and 0 <= v < 0.5):
                 raise RailcorrError(f"Material.dissimilar: {name} = {v} (-): allowed 0 to 0.5")
-        g = 2.0 / (1.0 / g1 + 1.0 / g2)
-        nu = g * 0.5 * (nu1 / g1 + nu2 / g2)
-        k = 0.25 * g * ((1 - 2 * nu1) / g1 - (1 - 2 * nu2) / g2)
-        return cls(g, nu, k)
+        return cls(*_core.material_dissimilar(float(g1), float(nu1), float(g2), float(nu2)))
 
     @property
     def dundurs_beta(self) -> float:

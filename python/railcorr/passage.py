@@ -16,7 +16,7 @@ import xarray as xr
 from railcorr import _core
 from railcorr.errors import RailcorrError
 from railcorr.results import profile_note, stamp
-from railcorr.scenario import Scenario, load_scenario, track_length, wear_zone
+from railcorr.scenario import Scenario, load_scenario, track_length
 
 G = 9.81
 """Gravity used to express accelerations in g, as in the paper's Table 3 (m/s^2)."""
@@ -101,31 +101,13 @@ def crosses_wear_zone(
     sc: Scenario, start: float | None = None, end: float | None = None
 ) -> str | None:
     """None if in a run from bogie `start` to `end` (m; None: the defaults of ``run``) every
-    wheel crosses the whole wear zone, the condition of the wear engine
-    (crates/railcorr/src/wear/evolution.rs, ``Evolution::new``): the leading wheelset starts at
-    least half a contact grid (grid_nx x grid_dx / 2) before the zone and the trailing wheelset ends
-    past it. Otherwise why not, in words."""
-    lt = sc["vehicle"]["half_wheelbase"]
-    s0 = lt if start is None else float(start)
-    s1 = track_length(sc) - lt if end is None else float(end)
-    z0, z1 = wear_zone(sc)
-    margin = 0.5 * sc["contact"]["grid_nx"] * sc["contact"]["grid_dx"]
-    zone = f"the wear zone ({z0:g}–{z1:g} m)"
-    if s1 + lt < z0:
-        return f"the run ends before {zone}"
-    if s0 - lt > z1:
-        return f"the run starts after {zone}"
-    if s0 + lt > z0 - margin:
-        return (
-            f"the run starts with the leading wheelset at {s0 + lt:g} m, not before {zone} "
-            f"(by half a contact grid, {margin * 1e3:g} mm): not every wheel crosses all of it"
-        )
-    if s1 - lt < z1:
-        return (
-            f"the run ends with the trailing wheelset at {s1 - lt:g} m, before the end of {zone}:"
-            " not every wheel crosses all of it"
-        )
-    return None
+    wheel crosses the whole wear zone, the condition of the wear engine (the engine's
+    ``wear_zone_crossing``, which ``Evolution::new`` applies): the leading wheelset starts at
+    least half a contact grid (grid_nx x grid_dx / 2) before the zone and the trailing wheelset
+    ends past it. Otherwise why not, in words."""
+    return _core.wear_zone_crossing(
+        sc.to_json(), None if start is None else float(start), None if end is None else float(end)
+    )
 
 
 def _run_with_wear(sc, start, end, shift_lead, table, progress, progress_every) -> xr.Dataset:

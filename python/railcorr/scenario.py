@@ -218,26 +218,35 @@ def to_toml(data: dict[str, dict[str, Any]], title: str = "custom") -> str:
     return "\n".join(lines)
 
 
+def _layout(sc: Scenario | dict) -> dict:
+    """The engine's track layout (``_core.curve_layout``) of a Scenario or its dict."""
+    import json
+
+    from railcorr import _core
+
+    text = sc.to_json() if isinstance(sc, Scenario) else json.dumps(dict(sc))
+    return _core.curve_layout(text)
+
+
 def track_zones(sc: Scenario | dict) -> list[tuple[str, float, float]]:
     """The track's zones along the distance from its start (m): tangent, transition, circular
-    curve, from the scenario's curve layout (a Scenario or its dict)."""
-    c = sc["curve"]
-    t1 = c["tangent_length"]
-    t2 = t1 + c["transition_length"]
+    curve, as the engine lays them out."""
+    t = _layout(sc)
     return [
-        ("tangent", 0.0, t1),
-        ("transition", t1, t2),
-        ("circular curve", t2, t2 + c["circular_length"]),
+        ("tangent", 0.0, t["tangent_end"]),
+        ("transition", t["tangent_end"], t["transition_end"]),
+        ("circular curve", t["transition_end"], t["length"]),
     ]
 
 
 def track_length(sc: Scenario | dict) -> float:
-    """The track's length (m): tangent + transition + circular curve."""
-    return track_zones(sc)[-1][2]
+    """The track's length (m): tangent + transition + circular curve (``Scenario::track_length``
+    in the engine)."""
+    return _layout(sc)["length"]
 
 
 def wear_zone(sc: Scenario | dict) -> tuple[float, float]:
-    """Start and end of the wear zone along the track (m): ``wear.zone_start`` is measured from
-    the start of the transition curve."""
-    s0 = sc["curve"]["tangent_length"] + sc["wear"]["zone_start"]
-    return s0, s0 + sc["wear"]["zone_length"]
+    """Start and end of the wear zone along the track (m; ``wear.zone_start`` is measured from
+    the start of the transition curve), as the engine has them."""
+    t = _layout(sc)
+    return t["wear_zone_start"], t["wear_zone_end"]

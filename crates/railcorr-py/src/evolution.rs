@@ -177,7 +177,24 @@ fn wear_outputs(py: Python<'_>) -> PyResult<Bound<'_, PyList>> {
     Ok(l)
 }
 
+/// Why a run of the bogie from `start` to `end` (m; None: a passage's defaults) does not let
+/// every wheel cross the whole wear zone, in words, or None when it does
+/// (`railcorr::wear::evolution::wear_zone_crossing`, the rule `Evolution` applies).
+#[pyfunction]
+#[pyo3(signature = (scenario_json, start=None, end=None))]
+fn wear_zone_crossing(
+    scenario_json: &str,
+    start: Option<f64>,
+    end: Option<f64>,
+) -> PyResult<Option<String>> {
+    let sc = crate::parse_scenario(scenario_json)?;
+    Ok(railcorr::wear::evolution::wear_zone_crossing(
+        &sc, start, end,
+    ))
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(wear_zone_crossing, m)?)?;
     m.add_function(wrap_pyfunction!(wear_outputs, m)?)?;
     m.add_class::<Evolution>()?;
     Ok(())

@@ -55,6 +55,22 @@ fn scenario_schema() -> String {
     railcorr::Scenario::schema_json().to_string()
 }
 
+/// The track's layout along its length (m): `tangent_end`, `transition_end`, `length` and the
+/// wear zone's `wear_zone_start`, `wear_zone_end` (`Scenario::track_length`, `wear_zone`).
+#[pyfunction]
+fn curve_layout<'py>(py: Python<'py>, json: &str) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
+    let sc = parse_scenario(json)?;
+    let d = pyo3::types::PyDict::new(py);
+    let c = &sc.curve;
+    d.set_item("tangent_end", c.tangent_length)?;
+    d.set_item("transition_end", c.tangent_length + c.transition_length)?;
+    d.set_item("length", sc.track_length())?;
+    let [z0, z1] = sc.wear_zone();
+    d.set_item("wear_zone_start", z0)?;
+    d.set_item("wear_zone_end", z1)?;
+    Ok(d)
+}
+
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", railcorr::VERSION)?;
@@ -62,6 +78,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("RailcorrError", m.py().get_type::<RailcorrError>())?;
     m.add_function(wrap_pyfunction!(validate_scenario, m)?)?;
     m.add_function(wrap_pyfunction!(scenario_schema, m)?)?;
+    m.add_function(wrap_pyfunction!(curve_layout, m)?)?;
     track::register(m)?;
     vehicle::register(m)?;
     geometry::register(m)?;

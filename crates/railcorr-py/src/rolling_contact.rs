@@ -275,8 +275,18 @@ impl PySolver {
     }
 }
 
+/// Bodies of different materials (`Material::dissimilar`, Kalker 1990 §1.5): the combined
+/// shear modulus G (Pa), Poisson's ratio nu (-) and difference parameter K (Pa) of bodies of
+/// shear moduli `g1`, `g2` (Pa) and Poisson's ratios `nu1`, `nu2`.
+#[pyfunction]
+fn material_dissimilar(g1: f64, nu1: f64, g2: f64, nu2: f64) -> (f64, f64, f64) {
+    let m = Material::dissimilar(g1, nu1, g2, nu2);
+    (m.shear_modulus, m.poisson, m.coupling)
+}
+
 /// Adds the rolling-contact functions and class to `railcorr._core`.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(material_dissimilar, m)?)?;
     m.add_function(wrap_pyfunction!(hertz_from_curvatures, m)?)?;
     m.add_function(wrap_pyfunction!(curvatures_from_semi_axes, m)?)?;
     m.add_function(wrap_pyfunction!(kalker_coefficients, m)?)?;

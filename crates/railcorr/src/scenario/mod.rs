@@ -462,6 +462,19 @@ fn rel(key: &str, value: f64, unit: &str, allowed: String) -> Result<(), Scenari
 }
 
 impl Scenario {
+    /// Length of the track, m: tangent, transition and circular curve (Section 3, Fig. 5).
+    pub fn track_length(&self) -> f64 {
+        let c = &self.curve;
+        c.tangent_length + c.transition_length + c.circular_length
+    }
+
+    /// Start and end of the wear zone along the track, m (`wear.zone_start` is measured from the
+    /// start of the transition).
+    pub fn wear_zone(&self) -> [f64; 2] {
+        let zs = self.curve.tangent_length + self.wear.zone_start;
+        [zs, zs + self.wear.zone_length]
+    }
+
     /// Checks that hold between values (a value can be in range on its own and still make a
     /// non-physical scenario with the others).
     pub fn check_relations(&self) -> Result<(), ScenarioError> {

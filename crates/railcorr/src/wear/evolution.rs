@@ -131,6 +131,65 @@ fn fnv(bytes: &[u8]) -> u64 {
     h
 }
 
+/// Why a run of the bogie from `start` to `end` (m along the track; None: a passage's defaults,
+/// the trailing wheelset at the track's start, the leading one at its end) does not let every
+/// wheel cross the whole wear zone, in words; None when it does. The wear of a passage needs
+/// every patch's whole sequence over the zone: the leading wheelset starts at least half a
+/// contact grid (`grid_nx grid_dx / 2`, the contact's start-up) before the zone and the trailing
+/// wheelset ends past it.
+pub fn wear_zone_crossing(sc: &Scenario, start: Option<f64>, end: Option<f64>) -> Option<String> {
+    let lt = sc.vehicle.half_wheelbase;
+    let s0 = start.unwrap_or(lt);
+    let s1 = end.unwrap_or(sc.track_length() - lt);
+    let [z0, z1] = sc.wear_zone();
+    let margin = 0.5 * sc.contact.grid_nx as f64 * sc.contact.grid_dx;
+    let zone = format!("the wear zone ({}–{} m)", fmt_g(z0), fmt_g(z1));
+    if s1 + lt < z0 {
+        Some(format!("the run ends before {zone}"))
+    } else if s0 - lt > z1 {
+        Some(format!("the run starts after {zone}"))
+    } else if s0 + lt > z0 - margin {
+        Some(format!(
+            "the run starts with the leading wheelset at {} m, not before {zone} (by half a \
+             contact grid, {} mm): not every wheel crosses all of it",
+            fmt_g(s0 + lt),
+            fmt_g(margin * 1e3)
+        ))
+    } else if s1 - lt < z1 {
+        Some(format!(
+            "the run ends with the trailing wheelset at {} m, before the end of {zone}: not \
+             every wheel crosses all of it",
+            fmt_g(s1 - lt)
+        ))
+    } else {
+        None
+    }
+}
+
+/// A number with six significant digits and no trailing zeros, as C's and Python's `%g`.
+pub fn fmt_g(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    let sci = format!("{x:.5e}");
+    let (mantissa, exp) = sci.split_once('e').unwrap();
+    let exp: i32 = exp.parse().unwrap();
+    let trim = |s: String| {
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s
+        }
+    };
+    if (-4..6).contains(&exp) {
+        trim(format!("{x:.*}", (5 - exp) as usize))
+    } else {
+        let m = trim(mantissa.to_string());
+        let sign = if exp < 0 { '-' } else { '+' };
+        format!("{m}e{sign}{:02}", exp.abs())
+    }
+}
+
 const MAGIC: &[u8; 14] = b"RAILCORR-WEAR\0";
 const FORMAT: u32 = 1;
 
@@ -142,22 +201,16 @@ impl Evolution {
         let mut popts = options.passage.clone();
         // Progress calls (and the check for a failed patch) every 2000 steps (8 ms).
         popts.progress_every = popts.progress_every.min(2000);
-        let total = sc.curve.tangent_length + sc.curve.transition_length + sc.curve.circular_length;
+        let total = sc.track_length();
         if popts.end.is_none() {
             popts.end = Some((params.zone[1] + lt + options.after_zone).min(total - lt));
         }
         let start = popts.start.unwrap_or(lt);
-        if start + lt > params.zone[0] - 0.5 * params.grid.nx as f64 * params.grid.dx {
+        if let Some(why) = wear_zone_crossing(sc, Some(start), popts.end) {
             return Err(PassageError::new(format!(
-                "passage start = {start} m (bogie): the leading wheelset must start before the wear zone (wear.zone_start, at s = {} m) so that every wheel crosses all of it",
-                params.zone[0]
-            )));
-        }
-        if popts.end.unwrap() - lt < params.zone[1] {
-            return Err(PassageError::new(format!(
-                "passage end = {} m (bogie): the trailing wheelset must pass the end of the wear zone (s = {} m)",
-                popts.end.unwrap(),
-                params.zone[1]
+                "passage from {} to {} m (bogie): {why}",
+                fmt_g(start),
+                fmt_g(popts.end.unwrap())
             )));
         }
         let save = params.zone[0] - lt - 0.1;
@@ -518,6 +571,46 @@ mod tests {
             ..EvolutionOptions::default()
         };
         (sc, opts)
+    }
+
+    #[test]
+    fn numbers_in_messages_read_as_python_g() {
+        // the reference strings are Python's f"{x:g}"
+        for (x, want) in [
+            (98.9 + 1.2, "100.1"),
+            (0.000123456789, "0.000123457"),
+            (1234567.0, "1.23457e+06"),
+            (999999.5, "1e+06"),
+            (1e-5, "1e-05"),
+            (-5.0, "-5"),
+            (10.56, "10.56"),
+            (8.4, "8.4"),
+            (123456.0, "123456"),
+            (0.0, "0"),
+        ] {
+            assert_eq!(fmt_g(x), want, "{x}");
+        }
+    }
+
+    #[test]
+    fn the_wear_zone_crossing_rule_names_why_not() {
+        let mut sc = Scenario::default();
+        sc.curve.tangent_length = 0.5;
+        sc.wear.zone_start = 10.0;
+        sc.wear.zone_length = 0.06;
+        let lt = sc.vehicle.half_wheelbase;
+        assert_eq!(lt, 1.2);
+        let why = |a: f64, b: f64| wear_zone_crossing(&sc, Some(a), Some(b)).unwrap_or_default();
+        assert!(why(5.0, 9.0).starts_with("the run ends before the wear zone (10.5–10.56 m)"));
+        assert!(why(12.0, 14.0).starts_with("the run starts after"));
+        assert!(
+            why(9.3, 12.0).contains("leading wheelset at 10.5 m"),
+            "{}",
+            why(9.3, 12.0)
+        );
+        assert!(why(9.0, 11.75).contains("trailing wheelset at 10.55 m"));
+        assert_eq!(wear_zone_crossing(&sc, Some(9.29), Some(12.0)), None);
+        assert_eq!(wear_zone_crossing(&sc, None, None), None);
     }
 
     #[test]

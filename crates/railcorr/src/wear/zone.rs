@@ -110,7 +110,6 @@ pub struct WearParams {
 impl WearParams {
     pub fn from_scenario(sc: &Scenario) -> Result<Self, WearError> {
         let c = &sc.contact;
-        let zs = sc.curve.tangent_length + sc.wear.zone_start;
         // Tolerance 1e-4 (relative) for both problems, chosen by measurement (example
         // wear_tolerance, docs/performance.md "Evolution study"): against 1e-8 the wear of a
         // passage differs by < 2e-5 of its largest depth and < 4e-5 of the range of its
@@ -134,7 +133,7 @@ impl WearParams {
                 kinetic_coef: c.friction_kinetic,
             },
             settings,
-            zone: [zs, zs + sc.wear.zone_length],
+            zone: sc.wear_zone(),
         })
     }
 

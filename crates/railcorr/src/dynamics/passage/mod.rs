@@ -141,7 +141,7 @@ impl Passage {
         let zhai = Zhai::new(nm.time_step, nm.zhai_psi, nm.zhai_phi);
         let system = CoupledSystem::new(parts, ContactParams::from_scenario(sc)?);
         let window = Window::new(&system.track);
-        let zs = sc.curve.tangent_length + sc.wear.zone_start;
+        let zs = sc.wear_zone()[0];
         let out_steps = steps_in(nm.output_interval, nm.time_step);
         let out_steps_wear = steps_in(nm.output_interval_wear_zone, nm.time_step);
         let filter = AntiAlias::new(
