@@ -5,7 +5,7 @@ tree every 50 ms and prints the peak of the summed resident set sizes (RSS, MB) 
 largest single process, beside the command's wall time. Shared pages count in every process
 that maps them, so the sum is an upper bound.
 
-Run: ``python benchmarks/peak_memory.py railcorr receptance -o /tmp/out``.
+Run: ``python benchmarks/peak_memory.py railcorr receptance -o out-receptance``.
 """
 
 import subprocess

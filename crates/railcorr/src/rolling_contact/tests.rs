@@ -600,7 +600,7 @@ fn linear_coefficients(a_over_b: f64, n: usize, span: f64, spin_offset: f64) -> 
 
 #[test]
 fn spin_coefficient_is_contacts_discretisation() {
-    // Issue 9: CONTACT (Vollebregt, rev. 2707) on a 44 x 44 grid of dx = 2a/40, dy = 2b/40
+    // CONTACT (Vollebregt, rev. 2707) on a 44 x 44 grid of dx = 2a/40, dy = 2b/40
     // centred on the contact (c = 6 mm, G = 78.125 GPa, nu = 0.3, N = 56 kN, phi = 1e-3 1/m)
     // gives C23 = 1.5312 (a/b = 1) and 7.0608 (a/b = 5); railcorr with the midpoint rigid slip
     // gave 1.5947 and 7.3850. CONTACT evaluates the spin's rigid slip at x + dq/6

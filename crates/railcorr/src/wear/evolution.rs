@@ -700,8 +700,11 @@ mod tests {
         // Long-term prediction: 4 real passages as 1 x 4, 2 x 2 and 4 x 1 simulated passages.
         // With a wear coefficient 1e4 times the paper's (so that a passage changes the surface
         // by ~0.01 um, enough to move the loads), the surface after 4 real passages approaches
-        // the 4 x 1 one as the step shrinks: the 2 x 2 error is below the 1 x 4 one, about half
-        // (a first-order method in the step).
+        // the 4 x 1 one as the step shrinks. A method of first order in the step n has the error
+        // C n + O(n^2) against the exact evolution, E(n) = C (n - 1) against the n = 1 run, so that
+        // E(2) / E(4) = 1/3; second order would give (2^2 - 1) / (4^2 - 1) = 0.2, order zero 1.
+        // Measured 0.335 (1.773e-10 / 5.299e-10 m at a peak depth of 1.1e-7 m); tolerance
+        // 0.28-0.39, half-way to the neighbouring orders' ratios.
         let (mut sc, opts) = small("");
         sc.wear.coefficient = 1e-5;
         let surface = |n: usize, k: usize| {
@@ -728,6 +731,10 @@ mod tests {
         eprintln!(
             "peak depth {peak:.3e} m; max difference from 4 x 1: 1 x 4 {e4:.3e}, 2 x 2 {e2:.3e}"
         );
-        assert!(e4 > 0.0 && e2 < e4, "{e2} vs {e4}");
+        let ratio = e2 / e4;
+        assert!(
+            e4 > 0.0 && (0.28..0.39).contains(&ratio),
+            "E(2)/E(4) = {ratio} ({e2} / {e4}): not first order"
+        );
     }
 }
