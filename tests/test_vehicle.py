@@ -5,6 +5,7 @@ import math
 
 import numpy as np
 import pytest
+import scipy.linalg
 from railcorr import _core
 from railcorr.alignment import alignment
 from railcorr.errors import RailcorrError, ScenarioError
@@ -55,3 +56,60 @@ def test_bad_input_is_one_line():
         )
     with pytest.raises(RailcorrError, match="step"):
         alignment("jin2006", step=-1.0)
+
+
+def _lateral_roll_frequencies(sc) -> np.ndarray:
+    """Undamped natural frequencies (Hz) of the car body's and the bogie's lateral and roll
+    motions on the suspensions, the wheelsets held: the 4 x 4 problem K q = w^2 M q in
+    q = (y_c, phi_c, y_t, phi_t), assembled here from Table 2's springs and their attachment
+    points, independently of the engine's equations (Eqs. 1-13) and of its Jacobian.
+
+    Small rotation phi about x (z down, right-handed) moves a point (y, z) of a body by
+    (-z phi, y phi). The secondary springs (two, K_cy lateral, K_cz vertical, at y = +-d_s) sit
+    H_cB below the car's centre (z = +H_cB) and H_Bt above the bogie's (z = -H_Bt); the primary
+    springs (four, K_fy, K_fz, at y = +-d_w) H_tw below the bogie's centre, on the held axles.
+    Each spring's preload (P_s = M_c g / 2 on a secondary, P_f = (M_c + M_t) g / 4 on a primary)
+    acts at its attachment point as displaced by the body's roll: a vertical force F at the
+    lateral offset -z phi gives the body the roll moment -z phi F, a negative stiffness
+    -P z where the spring pushes the body from below (Johnson's P-delta; the overturning moment
+    M_c g H_cB phi_c of the car on its secondary)."""
+    v, pr, se = sc["vehicle"], sc["primary"], sc["secondary"]
+    g = sc["operation"]["gravity"]
+    mc, mt = v["car_mass"], v["bogie_mass"]
+    hcb, hbt, htw = (
+        v["car_height_above_secondary"],
+        v["secondary_height_above_bogie"],
+        v["bogie_height_above_axle"],
+    )
+    ds_, dw = v["secondary_half_spacing"], v["primary_half_spacing"]
+    ps, pf = mc * g / 2.0, (mc + mt) * g / 4.0
+    k = np.zeros((4, 4))
+    lat_s = np.array([1.0, -hcb, -1.0, -hbt])  # car point's minus bogie point's lateral motion
+    k += 2.0 * se["stiffness_lateral"] * np.outer(lat_s, lat_s)
+    roll_s = np.array([0.0, 1.0, 0.0, -1.0])  # vertical motion at y = d_s, per metre of d_s
+    k += 2.0 * se["stiffness_vertical"] * ds_**2 * np.outer(roll_s, roll_s)
+    lat_p = np.array([0.0, 0.0, 1.0, -htw])
+    k += 4.0 * pr["stiffness_lateral"] * np.outer(lat_p, lat_p)
+    k[3, 3] += 4.0 * pr["stiffness_vertical"] * dw**2
+    k[1, 1] -= 2.0 * ps * hcb  # the secondary pushes the car up from H_cB below its centre
+    k[3, 3] -= 2.0 * ps * hbt  # the car presses down on the bogie H_Bt above its centre
+    k[3, 3] -= 4.0 * pf * htw  # the primary pushes the bogie up from H_tw below its centre
+    m = np.diag([mc, v["car_roll_inertia"], mt, v["bogie_roll_inertia"]])
+    w2 = scipy.linalg.eigh(k, m, eigvals_only=True)
+    return np.sqrt(w2) / (2.0 * np.pi)
+
+
+def test_lateral_and_roll_frequencies_against_an_independent_eigen_solution():
+    """The four lateral-roll frequencies of the car and bogie on the held wheelsets (lower and
+    upper sway of the car, the bogie's two) are among the engine's eight natural frequencies
+    (``vehicle_static``: its Jacobian's symmetric eigenproblem; the other four, bounce, pitch
+    and yaw, are checked against closed forms in the engine's tests), to 1e-6 relative: the same
+    linear model, round-off apart."""
+    sc = load_scenario("jin2006")
+    want = _lateral_roll_frequencies(sc)
+    got = np.asarray(_core.vehicle_static(sc.to_json())["natural_frequencies"])
+    for f in want:
+        rel = np.min(np.abs(got - f)) / f
+        assert rel < 1e-6, f"{f:.6f} Hz not among {got} (rel. {rel:.2e})"
+    # Table 2's car: lower sway about 0.4 Hz, upper sway near 1 Hz
+    assert 0.3 < want[0] < 0.6 and 0.7 < want[1] < 1.2, want
