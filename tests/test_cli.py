@@ -78,3 +78,26 @@ def test_sweep_refuses_workers_with_a_scheduler_in_one_line(tmp_path):
     assert r.returncode == 2 and "Traceback" not in r.stderr
     assert "--workers 2 and --scheduler tcp://h:8786" in r.stderr
     assert r.stderr.strip().count("\n") == 0
+
+
+def test_version_and_short_help():
+    from railcorr import __version__
+
+    r = cli("--version")
+    assert r.stdout.strip() == f"railcorr {__version__}"
+    assert "Usage:" in cli("-h").stdout and "run" in cli("-h").stdout
+    assert "--passages" in cli("run", "-h").stdout
+
+
+@pytest.mark.parametrize(
+    "args", [("run", "--end", "99.3"), ("receptance",), ("growth",)], ids=lambda a: a[0]
+)
+def test_an_output_path_that_is_a_file_is_one_line_before_anything_runs(tmp_path, args):
+    afile = tmp_path / "afile"
+    afile.write_text("x")
+    for out, says in ((afile, "is a file"), (afile / "sub", f"lies under {afile}")):
+        r = cli(*args, "-o", str(out), check=False)
+        assert r.returncode == 2, r.stderr
+        lines = r.stderr.strip().splitlines()
+        assert len(lines) == 1 and says in lines[0] and "Traceback" not in r.stderr, r.stderr
+    assert afile.read_text() == "x"

@@ -16,6 +16,7 @@ app = typer.Typer(
     name="railcorr",
     help="Rail corrugation on curved track: train-track dynamics, rolling contact and wear.",
     no_args_is_help=True,
+    context_settings={"help_option_names": ["-h", "--help"]},
     add_completion=False,
     pretty_exceptions_enable=False,
 )
@@ -25,13 +26,52 @@ err_console = Console(stderr=True)
 ScenarioArg = Annotated[
     str, typer.Argument(help="A scenario TOML file or a preset name (see `railcorr config`).")
 ]
-OutOpt = Annotated[Path, typer.Option("-o", "--out", help="Directory for the results and figures.")]
 
 
 def fail(message: str, code: int = 2) -> None:
     """Prints one line to stderr and exits non-zero."""
     err_console.print(f"[bold red]error:[/] {escape(message)}", highlight=False, soft_wrap=True)
     raise typer.Exit(code)
+
+
+def _out_dir(path: Path | None) -> Path | None:
+    """An output directory: refused in one line, before anything runs, when it is an existing
+    file or lies under one."""
+    if path is None:
+        return None
+    for p in (path, *path.parents):
+        if p.exists():
+            if not p.is_dir():
+                what = "is" if p == path else f"lies under {p}, which is"
+                fail(f"-o {path}: {what} a file, not a directory; give a directory to write into")
+            break
+    return path
+
+
+def _version(show: bool) -> None:
+    if show:
+        from railcorr import __version__
+
+        console.print(f"railcorr {__version__}", highlight=False)
+        raise typer.Exit()
+
+
+@app.callback()
+def _main(
+    version: Annotated[
+        bool,
+        typer.Option(
+            "--version", callback=_version, is_eager=True, help="Print the version and exit."
+        ),
+    ] = False,
+) -> None:
+    """Rail corrugation on curved track: train-track dynamics, rolling contact and wear."""
+
+
+OutOpt = Annotated[
+    Path,
+    typer.Option("-o", "--out", callback=_out_dir, help="Directory for the results and figures."),
+]
 
 
 @app.command()
@@ -70,7 +110,12 @@ def run(
     ] = None,
     out: Annotated[
         Path | None,
-        typer.Option("-o", "--out", help="Directory for the results and figures (default: out)."),
+        typer.Option(
+            "-o",
+            "--out",
+            callback=_out_dir,
+            help="Directory for the results and figures (default: out).",
+        ),
     ] = None,
     passages: Annotated[
         int | None,
@@ -232,7 +277,8 @@ def sweep(
 def plot(
     results: Annotated[Path, typer.Argument(help="A results file written by railcorr (.nc).")],
     out: Annotated[
-        Path | None, typer.Option("-o", "--out", help="Directory for the figures.")
+        Path | None,
+        typer.Option("-o", "--out", callback=_out_dir, help="Directory for the figures."),
     ] = None,
 ) -> None:
     """Figures from any results file railcorr wrote (results.nc, receptance.nc, contact.nc,
