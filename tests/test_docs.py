@@ -44,3 +44,21 @@ def test_every_variable_of_an_evolution_is_in_the_user_guide():
     block = text[at : text.index("## railcorr plot", at)]
     for v in (*PER_PASSAGE, "wheelset_distance", "rail_initial_depth"):
         assert f"`{v}`" in block, v
+
+
+def test_the_readme_wear_zone_run_computes_wear():
+    """Every `--start S --end E` that the README and the user guide give for a run through the
+    wear zone lets every wheel cross the whole wear zone of the default preset."""
+    import re
+
+    from railcorr.passage import crosses_wear_zone
+    from railcorr.scenario import load_scenario
+
+    sc = load_scenario("jin2006")
+    readme = (Path(__file__).parents[1] / "README.md").read_text()
+    found = 0
+    for text in (readme, GUIDE.read_text()):
+        for s, e in re.findall(r"--start ([\d.]+) --end ([\d.]+)\S*[^\n]*wear zone", text):
+            found += 1
+            assert crosses_wear_zone(sc, float(s), float(e)) is None, (s, e)
+    assert found >= 2

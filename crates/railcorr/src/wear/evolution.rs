@@ -151,15 +151,18 @@ pub fn wear_zone_crossing(sc: &Scenario, start: Option<f64>, end: Option<f64>) -
     } else if s0 + lt > z0 - margin {
         Some(format!(
             "the run starts with the leading wheelset at {} m, not before {zone} (by half a \
-             contact grid, {} mm): not every wheel crosses all of it",
+             contact grid, {} mm): not every wheel crosses all of it; start the bogie at or \
+             before {} m",
             fmt_g(s0 + lt),
-            fmt_g(margin * 1e3)
+            fmt_g(margin * 1e3),
+            fmt_g(z0 - margin - lt)
         ))
     } else if s1 - lt < z1 {
         Some(format!(
             "the run ends with the trailing wheelset at {} m, before the end of {zone}: not \
-             every wheel crosses all of it",
-            fmt_g(s1 - lt)
+             every wheel crosses all of it; end the bogie's run at or after {} m",
+            fmt_g(s1 - lt),
+            fmt_g(z1 + lt)
         ))
     } else {
         None
@@ -608,7 +611,10 @@ mod tests {
             "{}",
             why(9.3, 12.0)
         );
+        // the stretch that works: 10.5 m less half the 21 x 0.8 mm grid and the half wheelbase
+        assert!(why(9.3, 12.0).ends_with("start the bogie at or before 9.2916 m"));
         assert!(why(9.0, 11.75).contains("trailing wheelset at 10.55 m"));
+        assert!(why(9.0, 11.75).ends_with("end the bogie's run at or after 11.76 m"));
         assert_eq!(wear_zone_crossing(&sc, Some(9.29), Some(12.0)), None);
         assert_eq!(wear_zone_crossing(&sc, None, None), None);
     }
