@@ -311,6 +311,9 @@ pub struct ContactParams {
     pub friction: f64,
     /// The tangential-force model (`contact.creep_model`).
     pub creep: CreepModel,
+    /// k, yield stress in pure shear of the rail steel (`contact.shear_yield_stress`), Pa: the
+    /// recorded surface fatigue index only.
+    pub shear_yield_stress: f64,
 }
 
 impl ContactParams {
@@ -322,6 +325,7 @@ impl ContactParams {
             shear_modulus: sc.contact.shear_modulus,
             friction: sc.contact.friction_static,
             creep: CreepModel::from_scenario(sc)?,
+            shear_yield_stress: sc.contact.shear_yield_stress,
         })
     }
 }

@@ -275,6 +275,8 @@ section! {
         grid_dy: f64 = 0.8e-3, "m", Allowed::Positive, "dx_2";
         /// Tangential-force model of the dynamics: "shen-hedrick-elkins" (the paper's [29]), "fastsim" (Kalker 1982) or "kalker-table" (Kalker's exact theory on the Hertz ellipse, tabulated by railcorr's own solver as Kalker's USETAB; built once, cached on disk).
         creep_model: String = s("shen-hedrick-elkins"), "-", Allowed::Choice(&["shen-hedrick-elkins", "fastsim", "kalker-table"]), "";
+        /// k, yield stress in pure shear of the rail steel, for the surface fatigue index of each patch (not in the paper; 300 MPa, the value of Ekberg, Kabo & Andersson 2002 for wheel and rail steel under cyclic load).
+        shear_yield_stress: f64 = 300e6, "Pa", Allowed::Positive, "k";
     }
 }
 

@@ -5,7 +5,9 @@
 //! Every history is evaluated at every integration step and low-pass filtered before it is
 //! decimated (`crate::dynamics::antialias`): the samples hold no aliased content.
 
-use crate::dynamics::coupled::{CoupledState, CoupledSystem, CoupledWork, WheelReport};
+use crate::dynamics::coupled::{
+    CoupledState, CoupledSystem, CoupledWork, PatchReport, WheelReport,
+};
 use crate::vehicle::Vehicle;
 
 /// Dimensions of a recorded history (all over `time`).
@@ -231,6 +233,70 @@ outputs! { c, o;
     "acc_ballast_vertical", "m/s^2", Side,
         "vertical acceleration of the ballast bodies (left, right) under the leading wheelset, interpolated as acc_sleeper_vertical" =>
         o.extend((0..2).map(|s| c.under_leading(|k| c.sys.track.ballast_offset(k, s))));
+    "derailment_quotient", "1", Wheel,
+        "Y/Q: the rail's lateral force on the wheel towards the track centre over its vertical force (both patches, track frame; 0 while the wheel carries no load)" =>
+        o.extend(c.wheels().iter().enumerate().map(|(j, w)| derailment_quotient(j, w)));
+    "wear_number", "N", Wheel,
+        "T gamma of the wheel: the creep forces' work per metre rolled, -(Fx xi + Fy eta + Mz phi), summed over its patches" =>
+        o.extend(c.wheels().iter().map(|w| w.patch.iter().map(wear_number).sum::<f64>()));
+    "patch_wear_number", "N", WheelPatch,
+        "T gamma of each patch, -(Fx xi + Fy eta + Mz phi)" =>
+        o.extend(c.wheels().iter().flat_map(|w| w.patch.iter().map(wear_number)));
+    "patch_traction_coefficient", "1", WheelPatch,
+        "creep force of each patch over its normal load, |(Fx, Fy)| / N (0 when unloaded)" =>
+        o.extend(c.wheels().iter().flat_map(|w| w.patch.iter().map(traction_coefficient)));
+    "patch_friction_utilisation", "1", WheelPatch,
+        "creep force of each patch over its Coulomb limit, |(Fx, Fy)| / (f N) (1: full slip; 0 when unloaded)" =>
+        o.extend(c.wheels().iter().flat_map(|w| w.patch.iter().map(|p| traction_coefficient(p) / c.sys.contact.friction)));
+    "patch_surface_fatigue_index", "1", WheelPatch,
+        "surface fatigue index of each patch, FI = |(Fx, Fy)| / N - 2 pi a b k / (3 N) (Ekberg, Kabo & Andersson 2002; > 0: beyond the shakedown limit, ratchetting at the surface; contact.shear_yield_stress k; 0 when unloaded)" =>
+        o.extend(c.wheels().iter().flat_map(|w| w.patch.iter().map(|p| surface_fatigue_index(p, c.sys.contact.shear_yield_stress))));
+}
+
+/// Y/Q of wheel `j` (0, 2 left; 1, 3 right): the lateral force of the rail on the wheel
+/// towards the track centre (+y on a left wheel, -y on a right one: the flange force's sense)
+/// over the vertical force; 0 while the wheel carries no load.
+fn derailment_quotient(j: usize, w: &WheelReport) -> f64 {
+    let towards_centre = if j.is_multiple_of(2) { 1.0 } else { -1.0 };
+    if w.force_vertical > 0.0 {
+        towards_centre * w.force_lateral / w.force_vertical
+    } else {
+        0.0
+    }
+}
+
+/// The wear number T gamma of a patch (N): the work of its creep forces per metre rolled,
+/// `-(Fx xi + Fy eta + Mz phi)` (forces on the wheel oppose the creepages: >= 0 for the
+/// dissipative laws; the spin term included, as in the frictional power of Eqs. 25-26 for
+/// rigid slip).
+fn wear_number(p: &PatchReport) -> f64 {
+    -(p.tangential[0] * p.creepage[0]
+        + p.tangential[1] * p.creepage[1]
+        + p.spin_moment * p.creepage[2])
+}
+
+/// |(Fx, Fy)| / N of a patch, 0 when it carries no load.
+fn traction_coefficient(p: &PatchReport) -> f64 {
+    if p.normal_load > 0.0 {
+        p.tangential[0].hypot(p.tangential[1]) / p.normal_load
+    } else {
+        0.0
+    }
+}
+
+/// Ekberg, Kabo & Andersson (2002), "An engineering model for prediction of rolling contact
+/// fatigue of railway wheels", Fatigue Fract. Engng Mater. Struct. 25, 899-909, Eq. 1: the
+/// surface fatigue index `FI = f - 2 pi a b k / (3 N)` of a Hertzian patch of semi-axes a, b
+/// (m) and load N, traction coefficient f = |(Fx, Fy)| / N and yield stress in shear k (Pa):
+/// the distance of the load point beyond the shakedown limit of the map (Johnson 1989), in
+/// the traction coefficient; > 0 predicts surface-initiated fatigue. 0 when unloaded.
+fn surface_fatigue_index(p: &PatchReport, k: f64) -> f64 {
+    if p.normal_load > 0.0 {
+        let [a, b] = p.semi_axes;
+        traction_coefficient(p) - 2.0 * std::f64::consts::PI * a * b * k / (3.0 * p.normal_load)
+    } else {
+        0.0
+    }
 }
 
 /// Values per recorded row.
