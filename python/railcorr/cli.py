@@ -288,6 +288,30 @@ def plot(
     plot_command(results, out, console)
 
 
+@app.command()
+def export(
+    results: Annotated[Path, typer.Argument(help="A results file written by railcorr (.nc).")],
+    out: Annotated[
+        Path | None,
+        typer.Option(
+            "-o",
+            "--out",
+            callback=_out_dir,
+            help="Directory for the CSV files (default: csv/ beside the results file).",
+        ),
+    ] = None,
+    variables: Annotated[
+        str | None,
+        typer.Option(help="Comma-separated names of the time histories (default: all)."),
+    ] = None,
+) -> None:
+    """Time histories of a results file as CSV tables, one per variable (time and distance
+    first, one column per wheel, patch, ...; units in the column names), for Matlab or Excel."""
+    from railcorr.commands.export import export_command
+
+    export_command(results, out, variables, console)
+
+
 def main() -> None:
     """Entry point: turns the errors users can cause into one line and exit status 2."""
     try:
