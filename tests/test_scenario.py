@@ -82,7 +82,7 @@ BAD = [
     ),
     (
         'preset = "jin2006"\n[operation]\nspeed = "fast"\n',
-        'operation.speed = "fast": wrong type, expected a number in m/s',
+        'operation.speed = "fast": not a number with a unit',
     ),
     (
         'preset = "jin2006"\n[track_model]\nmodes_vertical = 2.5\n',

@@ -101,7 +101,10 @@ class Scenario:
     """
 
     def __init__(self, data: dict[str, Any], name: str = "custom", preset: str | None = None):
-        checked = _core.validate_scenario(json.dumps(_jsonable(data)))
+        from railcorr.units import to_si
+
+        # values written with a unit ("80 km/h") to their key's SI unit, then the engine's check
+        checked = _core.validate_scenario(json.dumps(_jsonable(to_si(data))))
         self._data: dict[str, dict[str, Any]] = json.loads(checked)
         self.name = name
         # The preset the scenario starts from (None: a complete file or dict); what differs
