@@ -702,6 +702,40 @@ mod tests {
     }
 
     #[test]
+    fn a_scaled_step_is_n_times_the_first_real_passage_for_both_wheels() {
+        // A simulated passage standing for n real ones is the first of them taken n times, for
+        // the leading wheels (the surface at the step's start) and the trailing ones (that plus
+        // one real passage of the leading wheel's wear). When the trailing wheel read n
+        // passages of the leading wheel's wear, with a wear coefficient 1e4 times the paper's
+        // (a passage wears ~0.02 um), wheel 3's wear at n = 8 differed from 8 x the first
+        // passage's by 1.65e-9 m, 10 % of the peak depth 1.68e-8 m; now by 0 (n = 8 scales
+        // exactly in binary). Tolerance 1e-9 of the peak: the rounding of (C_w n / rho) w / n
+        // against (C_w / rho) w for an n that is not a power of two.
+        let (mut sc, opts) = small("");
+        sc.wear.coefficient = 1e-5;
+        let wear = |n: usize| {
+            let mut sc = sc.clone();
+            sc.wear.passages_per_step = n;
+            let mut e = Evolution::new(&sc, opts.clone()).unwrap();
+            e.run_passage(&mut |_, _| true).unwrap().wear_by_wheel
+        };
+        let (one, eight) = (wear(1), wear(8));
+        let peak = one.iter().flatten().fold(0.0f64, |a, &b| a.max(b.abs()));
+        for w in 0..4 {
+            let d = one[w]
+                .iter()
+                .zip(&eight[w])
+                .map(|(a, b)| (8.0 * a - b).abs())
+                .fold(0.0f64, f64::max);
+            eprintln!(
+                "wheel {}: max |8 w1 - w8| = {d:.3e} m (peak {peak:.3e} m)",
+                w + 1
+            );
+            assert!(d <= 1e-9 * 8.0 * peak, "wheel {}: {d} of {peak}", w + 1);
+        }
+    }
+
+    #[test]
     fn passages_per_step_converges_as_the_step_shrinks() {
         // Long-term prediction: 4 real passages as 1 x 4, 2 x 2 and 4 x 1 simulated passages.
         // With a wear coefficient 1e4 times the paper's (so that a passage changes the surface

@@ -93,14 +93,14 @@ impl PatchGap {
 
     /// Builds the gap of a patch at `place`: profiles, plus the initial irregularity of
     /// `excitation` (its `initial`, without wear) and the normal wear depth of the `wear` fields
-    /// (summed; each on `surface`). Returns false when the contact point itself lies outside a
+    /// (each on `surface`, summed with its weight). Returns false when the contact point itself lies outside a
     /// profile.
     pub fn fill(
         &mut self,
         place: &PatchPlace,
         excitation: &Excitation,
         surface: &SurfaceGrid,
-        wear: &[&[f64]],
+        wear: &[(&[f64], f64)],
     ) -> bool {
         let g = self.grid;
         let Some((rc, sr0)) = self.rail.at_y_with_arc(place.rail_y) else {
@@ -144,8 +144,8 @@ impl PatchGap {
                         let s = place.s + x;
                         let w0 = excitation.initial(place.side, s, yr).vertical;
                         let mut d = 0.0;
-                        for f in wear {
-                            d += surface.value(f, s, yr).0;
+                        for &(f, weight) in wear {
+                            d += weight * surface.value(f, s, yr).0;
                         }
                         *h = lat + 0.5 * kx * x * x + (w0 * th.cos() + d) * obl;
                     }
@@ -271,7 +271,7 @@ mod tests {
             assert!((d - w * th).abs() < 1e-12, "x = {x}: {d} vs {w}");
         }
         let wear = vec![2e-6; surf.len()];
-        assert!(pg.fill(&place, &Excitation::smooth(), &surf, &[&wear]));
+        assert!(pg.fill(&place, &Excitation::smooth(), &surf, &[(&wear, 1.0)]));
         let d = pg.gap[10 * 21 + 3] - smooth[10 * 21 + 3];
         assert!((d - 2e-6).abs() < 1e-12, "{d}");
         let d = pg.gap[15 * 21 + 3] - smooth[15 * 21 + 3];

@@ -515,34 +515,46 @@ impl PassageObserver for ZoneQueue<'_> {
     }
 }
 
-/// The rail surface a wheel's gap reads (`crate::wear::patch_gap`, the wear fields summed in the
-/// order given): lent per solve, so that a field another thread deposits into is locked only
-/// while a gap is built.
+/// The rail surface a wheel's gap reads (`crate::wear::patch_gap`, the wear fields summed with
+/// their weights in the order given): lent per solve, so that a field another thread deposits
+/// into is locked only while a gap is built.
 pub trait WearSource {
-    fn with<R>(&self, f: impl FnOnce(&[&[f64]]) -> R) -> R;
+    fn with<R>(&self, f: impl FnOnce(&[(&[f64], f64)]) -> R) -> R;
 }
 
-impl WearSource for [&[f64]] {
-    fn with<R>(&self, f: impl FnOnce(&[&[f64]]) -> R) -> R {
+impl WearSource for [(&[f64], f64)] {
+    fn with<R>(&self, f: impl FnOnce(&[(&[f64], f64)]) -> R) -> R {
         f(self)
     }
 }
 
-/// A trailing wheel's surface: the leading wheel's two patches' wear of this passage (being
-/// deposited while the trailing wheel is solved, metres ahead of what it reads) and the
-/// surface at the passage's start.
+/// A trailing wheel's surface: the surface at the passage's start and the leading wheel's two
+/// patches' wear of this passage (being deposited while the trailing wheel is solved, metres
+/// ahead of what it reads), weighted by `lead_weight`.
+///
+/// A simulated passage stands for `n` real ones (`wear.passages_per_step`) and deposits n
+/// times its wear; both wheels read the surface as the first of those real passages has it (an
+/// explicit step in the passage count): the leading wheel the surface at the step's start, the
+/// trailing wheel that plus one real passage of the leading wheel's wear, `lead_weight` = 1/n
+/// of the deposited field (not n passages of it, which would put the trailing wheel ahead of
+/// the leading one by n - 1 passages).
 struct LeadWear<'a> {
     lead: [&'a RwLock<Vec<f64>>; 2],
     base: &'a [f64],
+    lead_weight: f64,
 }
 
 impl WearSource for LeadWear<'_> {
-    fn with<R>(&self, f: impl FnOnce(&[&[f64]]) -> R) -> R {
+    fn with<R>(&self, f: impl FnOnce(&[(&[f64], f64)]) -> R) -> R {
         let (a, b) = (
             self.lead[0].read().unwrap_or_else(|e| e.into_inner()),
             self.lead[1].read().unwrap_or_else(|e| e.into_inner()),
         );
-        f(&[&a[..], &b[..], self.base])
+        f(&[
+            (&a[..], self.lead_weight),
+            (&b[..], self.lead_weight),
+            (self.base, 1.0),
+        ])
     }
 }
 
@@ -795,10 +807,11 @@ impl<'a> WearLoop<'a> {
                         let lead = LeadWear {
                             lead: [&sh.contrib[2 * rail], &sh.contrib[2 * rail + 1]],
                             base,
+                            lead_weight: 1.0 / params.multiplier,
                         };
                         pt.run_jobs(params, exc, grid, &lead);
                     } else {
-                        pt.run_jobs(params, exc, grid, &[base][..]);
+                        pt.run_jobs(params, exc, grid, &[(base, 1.0)][..]);
                     }
                     // the receiver lives until the passage's scope ends
                     let _ = tx.send((p, pt));
@@ -909,7 +922,7 @@ mod tests {
                 creepage,
                 place: pl,
             });
-            pt.run_jobs(params, exc, &surf.grid, &[&surf.depth[1][..]][..]);
+            pt.run_jobs(params, exc, &surf.grid, &[(&surf.depth[1][..], 1.0)][..]);
             pt.jobs.clear();
             assert!(pt.error.is_none(), "{:?}", pt.error);
             for &(s, y, v) in &pt.deposits {
