@@ -294,7 +294,8 @@ def main() -> None:
         app()
     except (ScenarioError, RailcorrError) as e:
         err_console.print(f"[bold red]error:[/] {escape(str(e))}", highlight=False, soft_wrap=True)
-        sys.exit(2)
+        # 2: input refused; 1 (NotConverged): computed and written, but not converged
+        sys.exit(getattr(e, "exit_code", 2))
 
 
 if __name__ == "__main__":

@@ -336,7 +336,7 @@ def solve(
     "gauss-seidel" (the line solver it replaced, kept for comparison).
     """
     if method not in ("kalker", "fastsim"):
-        raise RailcorrError(f"method = {method!r}: allowed 'kalker' or 'fastsim'")
+        raise RailcorrError(f'method = "{method}": allowed "kalker" or "fastsim"')
     if not isinstance(grid, Grid):
         raise RailcorrError("grid must be a railcorr.contact.Grid")
     if (normal_load is None) == (approach is None):
@@ -461,16 +461,112 @@ def solve(
 # ---------------------------------------------------------------- case files
 
 
-def _get(d: dict, key: str, kind, where: str, default=None):
-    v = d.get(key, default)
-    if v is None:
-        return None
-    try:
-        if kind is tuple:
-            return tuple(float(x) for x in v)
-        return kind(v)
-    except (TypeError, ValueError):
-        raise RailcorrError(f"{where}.{key} = {v!r}: expected {kind.__name__}") from None
+# The keys of each section of a case file, with their units (for the messages); docs/user-guide.md
+# "railcorr contact" describes them.
+CASE_KEYS: dict[str, dict[str, str]] = {
+    "grid": {"nx": "elements", "ny": "elements", "dx": "m", "dy": "m", "x0": "m", "y0": "m"},
+    "material": {"shear_modulus": "Pa", "poisson": "-", "coupling": "-"},
+    "normal": {"load": "N", "approach": "m"},
+    "gap": {"hertz": "m", "curvatures": "1/m", "file": "", "corrugation": "m"},
+    "tangential": {
+        "creepage": "-, -, 1/m",
+        "shift": "m",
+        "friction": "-",
+        "rolling_step": "m",
+        "steps": "",
+        "method": "",
+    },
+    "solver": {"tolerance": "-", "max_iterations": ""},
+}
+
+
+def _names(names, brackets: bool = False) -> str:
+    """Names for a message: ``"a", "b"`` (or ``[a], [b]`` for sections)."""
+    return ", ".join(f"[{n}]" if brackets else f'"{n}"' for n in names)
+
+
+def _closest(word: str, names) -> str:
+    """ " (did you mean "x"?)" for the closest of ``names``, or nothing."""
+    import difflib
+
+    close = difflib.get_close_matches(word, list(names), n=1, cutoff=0.6)
+    return f' (did you mean "{close[0]}"?)' if close else ""
+
+
+def _check_keys(doc: dict, name: str) -> None:
+    """Refuses a key the case file does not know, in one line naming it, its section, the
+    closest allowed key and every allowed key."""
+    top = ["title", *CASE_KEYS]
+    for k, v in doc.items():
+        if k == "title":
+            if not isinstance(v, str):
+                raise RailcorrError(f"contact case {name}: title = {_show(v)}: must be a string")
+            continue
+        if k not in CASE_KEYS:
+            home = [sec for sec, keys in CASE_KEYS.items() if k in keys]
+            where = f"; it belongs under [{home[0]}]" if home else ""
+            raise RailcorrError(
+                f'contact case {name}: unknown section or key "{k}"{_closest(k, top)}{where}; '
+                f"allowed: title, {_names(CASE_KEYS, brackets=True)}"
+            )
+        if not isinstance(v, dict):
+            raise RailcorrError(
+                f"contact case {name}: {k} = {_show(v)}: [{k}] must be a section (a table of keys "
+                f"{_names(CASE_KEYS[k])})"
+            )
+        for key in v:
+            if key not in CASE_KEYS[k]:
+                raise RailcorrError(
+                    f'contact case {name}: [{k}] has an unknown key "{key}"'
+                    f"{_closest(key, CASE_KEYS[k])}; allowed in [{k}]: {_names(CASE_KEYS[k])}"
+                )
+
+
+def _show(v) -> str:
+    """A TOML value as the user wrote it: strings in double quotes, lists in brackets."""
+    if isinstance(v, str):
+        return f'"{v}"'
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, list):
+        return "[" + ", ".join(_show(x) for x in v) + "]"
+    return str(v)
+
+
+def _is_number(v) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+def _get(d: dict, key: str, kind, where: str, default=None, length: int | None = None):
+    """``d[key]`` as ``kind`` (int, float, str or tuple of ``length`` numbers), ``default`` when
+    absent; a value of another type is refused naming the key, the value, its unit and what the
+    key takes."""
+    if key not in d:
+        return default
+    v = d[key]
+    unit = CASE_KEYS[where][key]
+    unit = f" ({unit})" if unit else ""
+    if kind is tuple:
+        ok = isinstance(v, list) and len(v) == length and all(_is_number(x) for x in v)
+        want = f"a list of {length} numbers"
+        if key == "friction":
+            want = "a number or a list of 2 numbers [static, kinetic]"
+    elif kind is int:
+        ok = isinstance(v, int) and not isinstance(v, bool)
+        want = "an integer"
+    elif kind is float:
+        ok = _is_number(v)
+        want = (
+            "a number or a list of 2 numbers [static, kinetic]" if key == "friction" else "a number"
+        )
+    else:
+        ok = isinstance(v, str)
+        want = "a string"
+    if not ok:
+        raise RailcorrError(f"{where}.{key} = {_show(v)}{unit}: must be {want}")
+    if kind is tuple:
+        return tuple(float(x) for x in v)
+    return kind(v)
 
 
 def load_case(case: Path) -> dict[str, Any]:
@@ -483,10 +579,7 @@ def load_case(case: Path) -> dict[str, Any]:
         doc = tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:
         raise RailcorrError(f"contact case {case}: not valid TOML ({e})") from None
-    known = {"grid", "material", "normal", "gap", "tangential", "solver", "title"}
-    for k in doc:
-        if k not in known:
-            raise RailcorrError(f"contact case: unknown section [{k}]; allowed {sorted(known)}")
+    _check_keys(doc, str(case))
     g = doc.get("grid", {})
     grid = Grid(
         nx=_get(g, "nx", int, "grid", 21),
@@ -503,6 +596,12 @@ def load_case(case: Path) -> dict[str, Any]:
         _get(m, "coupling", float, "material", 0.0),
     )
     n = doc.get("normal", {})
+    if ("load" in n) == ("approach" in n):
+        given = "both" if n else "neither"
+        raise RailcorrError(
+            f"contact case {case}: [normal] has {given} of load (N) and approach (m): "
+            "give exactly one"
+        )
     kw: dict[str, Any] = dict(
         grid=grid,
         material=material,
@@ -510,44 +609,55 @@ def load_case(case: Path) -> dict[str, Any]:
         approach=_get(n, "approach", float, "normal"),
     )
     gp = doc.get("gap", {})
+    shapes = [k for k in ("hertz", "curvatures", "file") if k in gp]
+    if len(shapes) != 1:
+        have = f"has {_names(shapes)}" if shapes else "is missing or has none of them"
+        raise RailcorrError(
+            f"contact case {case}: [gap] needs exactly one of hertz = [a, b] (m), "
+            f"curvatures = [cx, cy] (1/m) or file; it {have}"
+        )
     if "hertz" in gp:
-        kw["hertz"] = _get(gp, "hertz", tuple, "gap")
+        if kw["normal_load"] is None:
+            raise RailcorrError(
+                f"contact case {case}: gap.hertz needs normal.load (N), which defines the "
+                "Hertzian gap; with normal.approach (m) give gap.file"
+            )
+        kw["hertz"] = _get(gp, "hertz", tuple, "gap", length=2)
     elif "curvatures" in gp:
         if kw["normal_load"] is None:
-            raise RailcorrError("gap.curvatures needs normal.load (N)")
-        cx, cy = _get(gp, "curvatures", tuple, "gap")
+            raise RailcorrError(f"contact case {case}: gap.curvatures needs normal.load (N)")
+        cx, cy = _get(gp, "curvatures", tuple, "gap", length=2)
         X, Y = np.meshgrid(grid.x, grid.y)
         kw["gap"] = 0.5 * cx * X**2 + 0.5 * cy * Y**2
-    elif "file" in gp:
-        p = (Path(case).parent / gp["file"]).resolve()
+    else:
+        file = _get(gp, "file", str, "gap")
+        p = (Path(case).parent / file).resolve()
         try:
             kw["gap"] = np.load(p) if p.suffix == ".npy" else np.loadtxt(p, delimiter=",")
         except (OSError, ValueError) as e:
-            raise RailcorrError(f"gap.file = {gp['file']}: cannot read ({e})") from None
-    else:
-        raise RailcorrError(
-            "contact case: [gap] needs hertz = [a, b] (m), curvatures = [cx, cy] (1/m) or file"
-        )
+            raise RailcorrError(f'gap.file = "{file}": cannot read ({e})') from None
     if "corrugation" in gp:
         # a cosine corrugation along x added to the gap: [depth peak-to-trough (m), wavelength (m)]
-        depth, wl = _get(gp, "corrugation", tuple, "gap")
+        depth, wl = _get(gp, "corrugation", tuple, "gap", length=2)
         X, _ = np.meshgrid(grid.x, grid.y)
         if "gap" not in kw:
             s = _solver(grid, material, 1e-8, 500, True)
             kw["gap"] = _wrap(s.hertz_gap, *kw.pop("hertz"), float(kw["normal_load"]))
         kw["gap"] = kw["gap"] + 0.5 * depth * (1 - np.cos(2 * np.pi * X / wl))
     t = doc.get("tangential", {})
-    kw["creepage"] = _get(t, "creepage", tuple, "tangential", (0.0, 0.0, 0.0))
+    kw["creepage"] = _get(t, "creepage", tuple, "tangential", (0.0, 0.0, 0.0), length=3)
     if "shift" in t:
-        kw["shift"] = _get(t, "shift", tuple, "tangential")
-    f = t.get("friction", 0.3)
-    kw["friction"] = tuple(float(x) for x in f) if isinstance(f, list) else float(f)
+        kw["shift"] = _get(t, "shift", tuple, "tangential", length=2)
+    if isinstance(t.get("friction"), list):
+        kw["friction"] = _get(t, "friction", tuple, "tangential", length=2)
+    else:
+        kw["friction"] = _get(t, "friction", float, "tangential", 0.3)
     kw["rolling_step"] = _get(t, "rolling_step", float, "tangential")
-    kw["method"] = str(t.get("method", "kalker"))
+    kw["method"] = _get(t, "method", str, "tangential", "kalker")
     steps = _get(t, "steps", int, "tangential", 1)
     if steps < 1:
-        raise RailcorrError(f"tangential.steps = {steps}: must be >= 1")
+        raise RailcorrError(f"tangential.steps = {steps}: must be 1 or more")
     s = doc.get("solver", {})
     kw["tolerance"] = _get(s, "tolerance", float, "solver", 1e-8)
     kw["max_iterations"] = _get(s, "max_iterations", int, "solver", 500)
-    return {"solve": kw, "steps": steps, "title": str(doc.get("title", Path(case).stem))}
+    return {"solve": kw, "steps": steps, "title": doc.get("title", Path(case).stem)}

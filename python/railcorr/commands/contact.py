@@ -1,8 +1,11 @@
 """``railcorr contact CASE.toml -o DIR``: solves one rolling-contact problem (or several
-transient steps), prints the totals, writes DIR/contact.nc and its pictures."""
+transient steps), prints the totals, writes DIR/contact.nc and its pictures. A solve that does
+not converge is written marked ``converged = 0`` and then reported in one line (``NotConverged``,
+exit status 1)."""
 
 from __future__ import annotations
 
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -10,6 +13,7 @@ import xarray as xr
 
 from railcorr import plots
 from railcorr.contact import load_case, solve
+from railcorr.errors import NotConverged
 from railcorr.results import stamp, write_netcdf
 
 
@@ -19,8 +23,14 @@ def contact_command(case: Path, out: Path, console) -> xr.Dataset:
     steps = spec["steps"]
     history = []
     res = None
+    failed = []  # (step, result) of the solves that did not converge
     for k in range(steps):
-        res = solve(**kw, previous=res if (k > 0 and kw.get("rolling_step")) else None)
+        with warnings.catch_warnings():
+            # solve() warns a library user; the command reports it itself, in one line below
+            warnings.filterwarnings("ignore", "rolling contact did not converge", RuntimeWarning)
+            res = solve(**kw, previous=res if (k > 0 and kw.get("rolling_step")) else None)
+        if not res.converged:
+            failed.append((k, res))
         history.append(
             (
                 k,
@@ -54,6 +64,9 @@ def contact_command(case: Path, out: Path, console) -> xr.Dataset:
     ds.attrs["conventions"] = conventions
     ds.attrs["case_title"] = spec["title"]
     ds.attrs["case_file"] = Path(case).read_text()
+    # converged = 1 only when every step converged (the maps are the last step's)
+    ds.attrs["converged"] = int(not failed)
+    ds.attrs["steps_not_converged"] = len(failed)
     nc = write_netcdf(ds, out / "contact.nc")
     figs = plots.save(ds, out)
     fx, fy, fn = res.force
@@ -85,4 +98,29 @@ def contact_command(case: Path, out: Path, console) -> xr.Dataset:
         )
     )
     console.print(f"  wrote {nc} and {len(figs.paths)} figures in {out}")
+    if failed:
+        raise NotConverged(_not_converged(case, kw, steps, failed, nc))
     return ds
+
+
+def _not_converged(case, kw, steps, failed, nc) -> str:
+    """One line: which solve did not converge, its residuals against the tolerance, what was
+    written and what to change."""
+    k, r = failed[0]
+    which = f"step {k + 1} of {steps}" if steps > 1 else "the solve"
+    more = f" (and {len(failed) - 1} more steps)" if len(failed) > 1 else ""
+    tol = kw["tolerance"]
+    parts = [
+        f"normal residual {r.residual_normal:.1e}",
+        f"tangential residual {r.residual_tangential:.1e}",
+    ]
+    if kw["material"].coupling:
+        parts.append(f"normal/tangential coupling residual {r.residual_coupling:.1e}")
+    f = kw["friction"]
+    if isinstance(f, tuple) and f[1] < f[0] and r.changes_friction:
+        parts.append(f"{r.changes_friction} elements still changing stick/slip")
+    return (
+        f"contact case {case}: {which}{more} did not converge in solver.max_iterations = "
+        f"{kw['max_iterations']} ({', '.join(parts)}; solver.tolerance = {tol:g}); "
+        f"wrote {nc} marked converged = 0: raise solver.max_iterations or solver.tolerance"
+    )
