@@ -11,20 +11,53 @@ from rich.console import Console
 from rich.markup import escape
 
 from railcorr.errors import RailcorrError, ScenarioError
+from railcorr.scenario import preset_names
+
+
+def _no_placeholder(params):
+    """Flags (options that take no value: --no-wear, --version, -h) show no value placeholder
+    such as ``<bool>`` in the help."""
+    for p in params:
+        if getattr(p, "is_flag", False) and p.metavar is None:
+            p.metavar = ""
+    return params
+
+
+class _Command(typer.core.TyperCommand):
+    """A command whose help shows its flags without a value placeholder."""
+
+    def get_params(self, ctx):
+        return _no_placeholder(super().get_params(ctx))
+
+
+class _Group(typer.core.TyperGroup):
+    """The ``railcorr`` group, its help's flags shown without a value placeholder."""
+
+    def get_params(self, ctx):
+        return _no_placeholder(super().get_params(ctx))
+
+
+PRESETS = ", ".join(preset_names())
 
 app = typer.Typer(
     name="railcorr",
+    cls=_Group,
     help="Rail corrugation on curved track: train-track dynamics, rolling contact and wear.",
     no_args_is_help=True,
     context_settings={"help_option_names": ["-h", "--help"]},
     add_completion=False,
     pretty_exceptions_enable=False,
+    rich_markup_mode="markdown",
 )
 console = Console(soft_wrap=True)  # summaries are tables: never fold their lines
 err_console = Console(stderr=True)
 
 ScenarioArg = Annotated[
-    str, typer.Argument(help="A scenario TOML file or a preset name (see `railcorr config`).")
+    str,
+    typer.Argument(
+        help=f"A scenario TOML file or a preset name ({PRESETS}; `railcorr config NAME` prints "
+        "one)."
+    ),
 ]
 
 
@@ -74,9 +107,9 @@ OutOpt = Annotated[
 ]
 
 
-@app.command()
+@app.command(cls=_Command)
 def config(
-    preset: Annotated[str, typer.Argument(help="Preset to print.")] = "jin2006",
+    preset: Annotated[str, typer.Argument(help=f"Preset to print: {PRESETS}.")] = "jin2006",
 ) -> None:
     """Print a preset as an editable TOML file (every value with its unit and allowed range)."""
     from railcorr.scenario import load_scenario, preset_names
@@ -86,7 +119,7 @@ def config(
     sys.stdout.write(load_scenario(preset).to_toml())
 
 
-@app.command()
+@app.command(cls=_Command)
 def receptance(
     scenario: ScenarioArg = "jin2006",
     out: OutOpt = Path("out-receptance"),
@@ -98,13 +131,14 @@ def receptance(
     receptance_command(scenario, out, console)
 
 
-@app.command()
+@app.command(cls=_Command)
 def run(
     scenario: Annotated[
         str | None,
         typer.Argument(
-            help="A scenario TOML file or a preset name (see `railcorr config`); default "
-            "jin2006, or with --resume the scenario of the run being continued.",
+            help=f"A scenario TOML file or a preset name ({PRESETS}; `railcorr config NAME` "
+            "prints one); default jin2006, or with --resume the scenario of the run being "
+            "continued.",
             show_default=False,
         ),
     ] = None,
@@ -167,7 +201,7 @@ def run(
     )
 
 
-@app.command()
+@app.command(cls=_Command)
 def growth(
     scenario: ScenarioArg = "jin2006-growth",
     out: OutOpt = Path("out-growth"),
@@ -175,6 +209,7 @@ def growth(
         list[int] | None,
         typer.Option(
             "--seed",
+            metavar="N",
             help="roughness.seed of a run (repeat for several; default the scenario's seed and "
             "the next two).",
         ),
@@ -238,7 +273,7 @@ def growth(
     )
 
 
-@app.command()
+@app.command(cls=_Command)
 def contact(
     case: Annotated[Path, typer.Argument(help="A rolling-contact case (TOML).")],
     out: OutOpt = Path("out-contact"),
@@ -249,7 +284,7 @@ def contact(
     contact_command(case, out, console)
 
 
-@app.command()
+@app.command(cls=_Command)
 def sweep(
     sweep_file: Annotated[Path, typer.Argument(help="A sweep file (TOML): scenario, kind, grid.")],
     out: OutOpt = Path("out-sweep"),
@@ -273,7 +308,7 @@ def sweep(
     sweep_command(sweep_file, out, scheduler, workers, console)
 
 
-@app.command()
+@app.command(cls=_Command)
 def plot(
     results: Annotated[Path, typer.Argument(help="A results file written by railcorr (.nc).")],
     out: Annotated[
@@ -281,8 +316,9 @@ def plot(
         typer.Option("-o", "--out", callback=_out_dir, help="Directory for the figures."),
     ] = None,
 ) -> None:
-    """Figures from any results file railcorr wrote (results.nc, receptance.nc, contact.nc,
-    sweep.nc), chosen by its kind."""
+    """Figures from any results file railcorr wrote, chosen by its kind attribute: results.nc
+    (kind passage or evolution), receptance.nc (receptance), contact.nc (contact), sweep.nc
+    (sweep), growth.nc (growth)."""
     from railcorr.commands.plot import plot_command
 
     plot_command(results, out, console)

@@ -452,12 +452,36 @@ def dim_name(key: str) -> str:
     return key.replace(".", "__")
 
 
+def _toml(v) -> str:
+    """A value as it is written in the sweep file (TOML), for messages: strings in double
+    quotes, true/false, [lists] and {tables}, not Python's spelling of them."""
+    if isinstance(v, str):
+        return f'"{v}"'
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, list | tuple):
+        return "[" + ", ".join(_toml(x) for x in v) + "]"
+    if isinstance(v, dict):
+        return "{" + ", ".join(f"{k} = {_toml(x)}" for k, x in v.items()) + "}"
+    return str(v)
+
+
+_TYPE_NAMES = {
+    float: "a number",
+    int: "an integer",
+    bool: "true or false",
+    str: "a string",
+    list: "a list",
+}
+
+
 def _values(where: str, key: str, v) -> list:
     if isinstance(v, dict):
         extra = set(v) - {"start", "stop", "num", "step"}
         if extra or "start" not in v or "stop" not in v or ("num" in v) == ("step" in v):
             raise RailcorrError(
-                f'{where} "{key}" = {v!r}: a range is {{start, stop, num}} or {{start, stop, step}}'
+                f'{where} "{key}" = {_toml(v)}: a range is {{start, stop, num}} or '
+                "{start, stop, step}"
             )
         a, b = v["start"], v["stop"]
         if not all(isinstance(x, int | float) and math.isfinite(x) for x in (a, b)):
@@ -465,18 +489,18 @@ def _values(where: str, key: str, v) -> list:
         if "num" in v:
             n = v["num"]
             if not isinstance(n, int) or n < 1:
-                raise RailcorrError(f'{where} "{key}": num = {n!r}: must be an integer >= 1')
+                raise RailcorrError(f'{where} "{key}": num = {_toml(n)}: must be an integer >= 1')
             return [float(x) for x in np.linspace(a, b, n)]
         step = v["step"]
         if not isinstance(step, int | float) or not step > 0 or b < a:
             raise RailcorrError(
-                f'{where} "{key}": step = {step!r}: must be > 0, with stop >= start'
+                f'{where} "{key}": step = {_toml(step)}: must be > 0, with stop >= start'
             )
         n = int(math.floor((b - a) / step * (1 + 1e-12) + 1e-9)) + 1
         return [float(a + i * step) for i in range(n)]
     if not isinstance(v, list) or not v:
         raise RailcorrError(
-            f'{where} "{key}" = {v!r}: must be a non-empty list of values or a range '
+            f'{where} "{key}" = {_toml(v)}: must be a non-empty list of values or a range '
             "{start, stop, num}"
         )
     if any(isinstance(x, list | dict) for x in v):
@@ -500,7 +524,7 @@ def _point_scenario(base: Scenario, changes: dict[str, Any]) -> Scenario:
     try:
         return base.replace(**nested)
     except ScenarioError as e:
-        point = ", ".join(f"{k} = {v}" for k, v in changes.items())
+        point = ", ".join(f"{k} = {_toml(v)}" for k, v in changes.items())
         raise ScenarioError(f"sweep point ({point}): {e}") from None
 
 
@@ -532,7 +556,9 @@ def load_sweep(source: str | Path | dict) -> Sweep:
     options = _options(where, kind, doc.get("options", {}))
     source_sc = doc.get("scenario", "jin2006")
     if not isinstance(source_sc, str):
-        raise RailcorrError(f"{where}: scenario = {source_sc!r}: must be a preset or a file name")
+        raise RailcorrError(
+            f"{where}: scenario = {_toml(source_sc)}: must be a preset or a file name"
+        )
     candidate = root / source_sc
     base = load_scenario(candidate if candidate.is_file() else source_sc)
     dims: list[tuple[str, dict[str, list]]] = []
@@ -589,16 +615,18 @@ def _options(where: str, kind: Kind, given) -> dict[str, Any]:
     out = {}
     for key, opt in kind.options.items():
         v = given.get(key, opt.default)
+        unit = "" if opt.unit in ("", "-") else f" {opt.unit}"
         if v is not None:
             if opt.kind is float and isinstance(v, int) and not isinstance(v, bool):
                 v = float(v)
             if not isinstance(v, opt.kind) or (isinstance(v, bool) and opt.kind is not bool):
                 raise RailcorrError(
-                    f"{where}: options.{key} = {v!r}: expected {opt.kind.__name__} ({opt.unit})"
+                    f"{where}: options.{key} = {_toml(v)}{unit}: must be "
+                    f"{_TYPE_NAMES.get(opt.kind, opt.kind.__name__)}"
                 )
         err = opt.check(v)
         if err:
-            raise RailcorrError(f"{where}: options.{key} = {v!r} {opt.unit}: {err}")
+            raise RailcorrError(f"{where}: options.{key} = {_toml(v)}{unit}: {err}")
         out[key] = v
     if out.get("start") is not None and out.get("end") is not None and out["end"] <= out["start"]:
         raise RailcorrError(
@@ -648,8 +676,15 @@ def run_point(
             full = None
         return PointResult(full, reduced, "", time.perf_counter() - t0)
     except Exception as e:  # noqa: BLE001 - a failing point is recorded and the sweep goes on
-        msg = " ".join(f"{type(e).__name__}: {e}".split())
+        msg = _error_line(e)
         return PointResult(None, None, msg, time.perf_counter() - t0)
+
+
+def _error_line(e: BaseException) -> str:
+    """A failed point's error in one line: railcorr's own refusals as they read, anything else
+    with the name of the exception (it says what went wrong where the message alone does not)."""
+    text = str(e) if isinstance(e, RailcorrError | ScenarioError) else f"{type(e).__name__}: {e}"
+    return " ".join(text.split())
 
 
 def _point_dir(out: Path, p: Point) -> Path:
@@ -790,7 +825,7 @@ def sweep(
                 try:
                     r = fut.result()
                 except Exception as e:  # noqa: BLE001 - e.g. a worker that died
-                    r = PointResult(None, None, " ".join(f"{type(e).__name__}: {e}".split()), 0.0)
+                    r = PointResult(None, None, _error_line(e), 0.0)
                 if out_dir is not None:
                     _write_point(out_dir, sw, p, r)
                 results[p.id] = PointResult(None, r.reduced, r.error, r.seconds)

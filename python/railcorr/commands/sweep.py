@@ -31,8 +31,9 @@ def sweep_command(
     sw = load_sweep(path)  # a bad file stops here, before a cluster starts
     out = Path(out)
     where = f"the Dask scheduler at {scheduler}" if scheduler else "a local Dask cluster"
+    n = len(sw.points)
     console.print(
-        f"[bold]Sweep[/] of {len(sw.points)} {sw.kind.name} points over "
+        f"[bold]Sweep[/] of {n} {sw.kind.name} point{'s' if n != 1 else ''} over "
         f"{', '.join(sw.keys)} on {where}"
     )
     with Progress(
@@ -51,7 +52,8 @@ def sweep_command(
         ds = sweep(sw, out, scheduler=scheduler, workers=workers, progress=progress)
     skipped = len(sw.points) - int(ds.attrs["points_run"])
     if skipped:
-        console.print(f"  {skipped} point(s) already done in {out / 'points'}: not run again")
+        done = f"{skipped} point was" if skipped == 1 else f"{skipped} points were"
+        console.print(f"  {done} already done in {out / 'points'}: not run again")
     figs = plots.save(ds, out)
     report = write_report(ds, out / "report.html", command_line(), figures=figs)
     console.print(f"  {out / 'sweep.nc'}")

@@ -124,6 +124,15 @@ def _band(da: xr.DataArray) -> xr.DataArray:
     return da.isel(y=slice(lo, hi))
 
 
+def _stack(pats: dict, dim: str) -> xr.DataArray:
+    """The patterns (on the same x, y) stacked along ``dim``, for the band they share. The
+    combining options are given, not left to xarray's defaults (which are changing): only the
+    coordinates along ``dim`` are stacked, the others taken from the first pattern."""
+    return xr.concat(
+        list(pats.values()), dim=dim, coords="minimal", compat="override", join="outer"
+    )
+
+
 def _pattern_grid(ds: xr.Dataset, da_of, title: str, symmetric: bool, close: bool):
     fig, axes = new_figure(2, 2, size=(11, 7), sharex=True, sharey=True)
     wz0, m = _close(ds)
@@ -131,7 +140,7 @@ def _pattern_grid(ds: xr.Dataset, da_of, title: str, symmetric: bool, close: boo
     if close and m.any():
         pats = {w: da.isel(x=np.nonzero(m)[0]) for w, da in pats.items()}
     # One band across the head for the four panels (they share y), one depth unit.
-    band = _band(xr.concat(list(pats.values()), dim="wheel"))["y"]
+    band = _band(_stack(pats, "wheel"))["y"]
     unit = depth_unit(*pats.values())
     for ax, w in zip(axes.ravel(), (1, 3, 2, 4), strict=True):
         _contour(
@@ -203,7 +212,7 @@ def corrugation_evolution(ds: xr.Dataset):
     pats = {p: undulatory(acc.sel(passage=p)) for p in ps}
     if m.any():
         pats = {p: da.isel(x=np.nonzero(m)[0]) for p, da in pats.items()}
-    band = _band(xr.concat(list(pats.values()), dim="passage"))["y"]
+    band = _band(_stack(pats, "passage"))["y"]
     unit = depth_unit(*pats.values())
     for ax, p in zip(axes, ps, strict=True):
         _contour(
