@@ -1,4 +1,5 @@
-"""The command line: help texts, and `railcorr receptance` end to end (DESIGN.md §3 contract)."""
+"""The command line: help texts, and `railcorr receptance` end to end (the variables, units and
+attributes of receptance.nc that docs/user-guide.md gives)."""
 
 import subprocess
 import sys

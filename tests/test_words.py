@@ -3,10 +3,13 @@ reprs, no None, no class names in messages; counts agree with their nouns; the h
 presets and every kind of results file, and flags without a value placeholder; a second Ctrl-C
 says that it stops now; drawing an evolution raises no library warning."""
 
+import contextlib
+import io
 import re
 import subprocess
 import sys
 import warnings
+from pathlib import Path
 
 import pytest
 import railcorr
@@ -146,3 +149,57 @@ def test_drawing_an_evolution_raises_no_library_warning():
         warnings.simplefilter("error", DeprecationWarning)
         figs = plots.figures(ds)
     assert not figs.skipped and len(figs.drawn) == 10
+
+
+# ---------------------------------------------------------------- docs that the program checks
+
+ROOT = Path(__file__).resolve().parents[1]
+README = (ROOT / "README.md").read_text()
+GUIDE = (ROOT / "docs" / "user-guide.md").read_text()
+
+
+def test_the_readme_status_table_names_exactly_the_presets():
+    row = next(line for line in README.splitlines() if line.startswith("| Scenario:"))
+    named = re.findall(r"`(jin2006[\w-]*)`", row)
+    assert sorted(named) == preset_names(), named
+
+
+def test_the_user_guide_gives_the_unit_the_evolution_table_prints():
+    from railcorr.summary import evolution_summary
+    from test_evolution_results import _passage
+
+    said = re.search(r"maximum undulatory depth\), in (\S+) —", GUIDE)
+    assert said, "the user guide's sentence on the evolution table's unit"
+    sc = railcorr.load_scenario("jin2006-evolution").replace(wear={"passages": 2})
+    wz0 = sc["curve"]["tangent_length"] + sc["wear"]["zone_start"]
+    ds = evolution.evolution_dataset([_passage(sc, k, wz0, wz0 + 0.3) for k in (1, 2)], sc)
+    captions = [t.caption for t in evolution_summary(ds).tables]
+    table = next(c for c in captions if c.startswith("wear of each passage per wheel"))
+    assert f"({said.group(1)})" in table, (said.group(1), table)
+
+
+# The files whose words a user reads: the README, the docs (the history records what was, and
+# may name what is gone) and the modules behind the command line and the contact solver.
+READ_BY_USERS = [
+    ROOT / "README.md",
+    *(p for p in sorted((ROOT / "docs").glob("*.md")) if p.name != "history.md"),
+    *(ROOT / "python" / "railcorr" / f for f in ("cli.py", "contact.py", "errors.py", "sweep.py")),
+    *sorted((ROOT / "python" / "railcorr" / "commands").glob("*.py")),
+]
+
+
+@pytest.mark.parametrize("path", READ_BY_USERS, ids=lambda p: str(p.relative_to(ROOT)))
+def test_every_markdown_file_named_is_in_the_repository(path):
+    for name in re.findall(r"[\w./-]*\w\.md\b", path.read_text()):
+        candidates = [ROOT / name, ROOT / "docs" / name, path.parent / name]
+        assert any(c.exists() for c in candidates), f"{path.name} names {name}"
+
+
+@pytest.mark.slow
+def test_the_readme_python_example_runs_as_written():
+    block = README.split("```python\n", 1)[1].split("```", 1)[0]
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        exec(compile(block, "README.md", "exec"), {})
+    units, pp = out.getvalue().split()
+    assert units == "m/N" and 100 < float(pp) < 2000

@@ -178,8 +178,9 @@ def run(
         bool,
         typer.Option(
             "--no-wear",
-            help="A single passage without its wear (the dynamics only, faster); by default a "
-            "passage that crosses the wear zone also computes the wear there.",
+            help="A single passage without its wear (the dynamics only; the time histories are "
+            "the same); by default a passage that crosses the wear zone also computes the wear "
+            "there.",
         ),
     ] = False,
 ) -> None:

@@ -195,7 +195,8 @@ class ContactResult:
     inputs: dict[str, Any] = field(default_factory=dict)
 
     def to_dataset(self) -> xr.Dataset:
-        """The maps and totals as an xarray Dataset (units in ``attrs["units"]``)."""
+        """The maps and totals as an xarray Dataset (each variable's unit in its
+        ``attrs["units"]``)."""
         coords = {
             "y": ("y", self.grid.y, {"units": "m", "long_name": "lateral element centre"}),
             "x": (
@@ -321,7 +322,7 @@ def solve(
     spin_offset: float = 1.0 / 6.0,
     solver: str = "cg",
 ) -> ContactResult:
-    """Solves one rolling-contact problem (see the module docstring and DESIGN.md §3).
+    """Solves one rolling-contact problem (conventions and units: the module docstring).
 
     gap: undeformed distance (ny, nx) in m, or hertz=(a, b): the quadratic gap whose Hertz
     ellipse under ``normal_load`` has these semi-axes. normal_load (N) or approach (m).
