@@ -1,6 +1,7 @@
 """Bad input to the rolling-contact solver gives one clear RailcorrError, and the CLI runs the
 example cases (examples are tests)."""
 
+import re
 from pathlib import Path
 
 import numpy as np
@@ -193,3 +194,13 @@ def test_a_transient_step_that_does_not_converge_marks_the_file(tmp_path):
 
     ds = open_results(tmp_path / "o" / "contact.nc")
     assert ds.attrs["converged"] == 0 and ds.attrs["steps_not_converged"] == 3
+
+
+def test_the_counts_agree_with_their_nouns(tmp_path):
+    # no creepage: no tangential traction, one tangential sweep
+    case = _case(tmp_path, HERTZ.replace("creepage = [1e-3, 5e-4, 0.3]", "creepage = [0, 0, 0]"))
+    console = Console(record=True, width=200)
+    contact_command(case, tmp_path / "o", console)
+    text = console.export_text()
+    assert "1 tangential sweep (residual" in text, text
+    assert re.search(r"\d+ normal iterations", text) and "4 figures" in text, text
