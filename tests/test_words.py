@@ -203,3 +203,16 @@ def test_the_readme_python_example_runs_as_written():
         exec(compile(block, "README.md", "exec"), {})
     units, pp = out.getvalue().split()
     assert units == "m/N" and 100 < float(pp) < 2000
+
+
+def test_ctrl_c_in_a_command_other_than_run_says_so_in_one_line(monkeypatch, tmp_path):
+    import railcorr.commands.contact as command
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(command, "contact_command", interrupted)
+    r = CliRunner().invoke(app, ["contact", str(tmp_path / "case.toml")])
+    assert r.exit_code == 130
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and "stopped by Ctrl-C (SIGINT): railcorr contact" in lines[0], lines

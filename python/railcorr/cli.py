@@ -24,10 +24,24 @@ def _no_placeholder(params):
 
 
 class _Command(typer.core.TyperCommand):
-    """A command whose help shows its flags without a value placeholder."""
+    """A command whose help shows its flags without a value placeholder, and which says in one
+    line that Ctrl-C stopped it (``railcorr run`` stops at a consistent point itself and never
+    gets here; the other commands are stopped where they are)."""
 
     def get_params(self, ctx):
         return _no_placeholder(super().get_params(ctx))
+
+    def invoke(self, ctx):
+        try:
+            return super().invoke(ctx)
+        except KeyboardInterrupt:
+            err_console.print(
+                f"stopped by Ctrl-C (SIGINT): railcorr {ctx.info_name} did not finish; what it "
+                "had not yet written is lost",
+                highlight=False,
+                soft_wrap=True,
+            )
+            raise typer.Exit(130) from None
 
 
 class _Group(typer.core.TyperGroup):
