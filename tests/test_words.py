@@ -51,12 +51,22 @@ def test_the_help_of_a_scenario_argument_names_every_preset(command):
         assert re.search(rf"(?<![\w-]){re.escape(name)}(?![\w-])", text), (command, name)
 
 
+FILES = ("results.nc", "receptance.nc", "contact.nc", "sweep.nc", "growth.nc")
+
+
 def test_plot_help_names_every_kind_of_results_file():
     text = _help("plot")
     for kind in KINDS:
         assert re.search(rf"\b{kind}\b", text), kind
-    for name in ("results.nc", "receptance.nc", "contact.nc", "sweep.nc", "growth.nc"):
+    for name in FILES:
         assert name in text, name
+
+
+def test_the_user_guide_plot_section_names_every_kind_of_results_file():
+    guide = (Path(__file__).resolve().parents[1] / "docs" / "user-guide.md").read_text()
+    section = guide.split("## railcorr plot", 1)[1].split("\n## ", 1)[0]
+    for word in (*FILES, "passage", "evolution"):
+        assert word in section, word
 
 
 @pytest.mark.parametrize(
