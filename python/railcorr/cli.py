@@ -293,7 +293,9 @@ def contact(
     case: Annotated[Path, typer.Argument(help="A rolling-contact case (TOML).")],
     out: OutOpt = Path("out-contact"),
 ) -> None:
-    """Solve one rolling-contact problem (Hertzian or from a gap; steady or transient)."""
+    """Solve one rolling-contact problem (Hertzian or from a gap; steady or transient); write
+    OUT/contact.nc and figures. A solve that does not converge is written marked converged = 0
+    and exits with status 1."""
     from railcorr.commands.contact import contact_command
 
     contact_command(case, out, console)
