@@ -61,6 +61,7 @@ app = typer.Typer(
     context_settings={"help_option_names": ["-h", "--help"]},
     add_completion=False,
     pretty_exceptions_enable=False,
+    # markdown: the help joins the docstrings' lines into paragraphs ("rich" keeps each break)
     rich_markup_mode="markdown",
 )
 console = Console(soft_wrap=True)  # summaries are tables: never fold their lines

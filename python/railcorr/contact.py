@@ -487,7 +487,7 @@ def _names(names, brackets: bool = False) -> str:
 
 
 def _closest(word: str, names) -> str:
-    """ " (did you mean "x"?)" for the closest of ``names``, or nothing."""
+    """The closest of ``names`` as ``(did you mean "x"?)`` after a space, or nothing."""
     import difflib
 
     close = difflib.get_close_matches(word, list(names), n=1, cutoff=0.6)
