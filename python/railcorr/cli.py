@@ -11,20 +11,68 @@ from rich.console import Console
 from rich.markup import escape
 
 from railcorr.errors import RailcorrError, ScenarioError
+from railcorr.scenario import preset_names
+
+
+def _no_placeholder(params):
+    """Flags (options that take no value: --no-wear, --version, -h) show no value placeholder
+    such as ``<bool>`` in the help."""
+    for p in params:
+        if getattr(p, "is_flag", False) and p.metavar is None:
+            p.metavar = ""
+    return params
+
+
+class _Command(typer.core.TyperCommand):
+    """A command whose help shows its flags without a value placeholder, and which says in one
+    line that Ctrl-C stopped it (``railcorr run`` stops at a consistent point itself and never
+    gets here; the other commands are stopped where they are)."""
+
+    def get_params(self, ctx):
+        return _no_placeholder(super().get_params(ctx))
+
+    def invoke(self, ctx):
+        try:
+            return super().invoke(ctx)
+        except KeyboardInterrupt:
+            err_console.print(
+                f"stopped by Ctrl-C (SIGINT): railcorr {ctx.info_name} did not finish; what it "
+                "had not yet written is lost",
+                highlight=False,
+                soft_wrap=True,
+            )
+            raise typer.Exit(130) from None
+
+
+class _Group(typer.core.TyperGroup):
+    """The ``railcorr`` group, its help's flags shown without a value placeholder."""
+
+    def get_params(self, ctx):
+        return _no_placeholder(super().get_params(ctx))
+
+
+PRESETS = ", ".join(preset_names())
 
 app = typer.Typer(
     name="railcorr",
+    cls=_Group,
     help="Rail corrugation on curved track: train-track dynamics, rolling contact and wear.",
     no_args_is_help=True,
     context_settings={"help_option_names": ["-h", "--help"]},
     add_completion=False,
     pretty_exceptions_enable=False,
+    # markdown: the help joins the docstrings' lines into paragraphs ("rich" keeps each break)
+    rich_markup_mode="markdown",
 )
 console = Console(soft_wrap=True)  # summaries are tables: never fold their lines
 err_console = Console(stderr=True)
 
 ScenarioArg = Annotated[
-    str, typer.Argument(help="A scenario TOML file or a preset name (see `railcorr config`).")
+    str,
+    typer.Argument(
+        help=f"A scenario TOML file or a preset name ({PRESETS}; `railcorr config NAME` prints "
+        "one)."
+    ),
 ]
 
 
@@ -74,9 +122,9 @@ OutOpt = Annotated[
 ]
 
 
-@app.command()
+@app.command(cls=_Command)
 def config(
-    preset: Annotated[str, typer.Argument(help="Preset to print.")] = "jin2006",
+    preset: Annotated[str, typer.Argument(help=f"Preset to print: {PRESETS}.")] = "jin2006",
 ) -> None:
     """Print a preset as an editable TOML file (every value with its unit and allowed range)."""
     from railcorr.scenario import load_scenario, preset_names
@@ -86,7 +134,7 @@ def config(
     sys.stdout.write(load_scenario(preset).to_toml())
 
 
-@app.command()
+@app.command(cls=_Command)
 def receptance(
     scenario: ScenarioArg = "jin2006",
     out: OutOpt = Path("out-receptance"),
@@ -98,13 +146,14 @@ def receptance(
     receptance_command(scenario, out, console)
 
 
-@app.command()
+@app.command(cls=_Command)
 def run(
     scenario: Annotated[
         str | None,
         typer.Argument(
-            help="A scenario TOML file or a preset name (see `railcorr config`); default "
-            "jin2006, or with --resume the scenario of the run being continued.",
+            help=f"A scenario TOML file or a preset name ({PRESETS}; `railcorr config NAME` "
+            "prints one); default jin2006, or with --resume the scenario of the run being "
+            "continued.",
             show_default=False,
         ),
     ] = None,
@@ -144,8 +193,9 @@ def run(
         bool,
         typer.Option(
             "--no-wear",
-            help="A single passage without its wear (the dynamics only, faster); by default a "
-            "passage that crosses the wear zone also computes the wear there.",
+            help="A single passage without its wear (the dynamics only; the time histories are "
+            "the same); by default a passage that crosses the wear zone also computes the wear "
+            "there.",
         ),
     ] = False,
 ) -> None:
@@ -167,7 +217,7 @@ def run(
     )
 
 
-@app.command()
+@app.command(cls=_Command)
 def growth(
     scenario: ScenarioArg = "jin2006-growth",
     out: OutOpt = Path("out-growth"),
@@ -175,6 +225,7 @@ def growth(
         list[int] | None,
         typer.Option(
             "--seed",
+            metavar="N",
             help="roughness.seed of a run (repeat for several; default the scenario's seed and "
             "the next two).",
         ),
@@ -238,18 +289,20 @@ def growth(
     )
 
 
-@app.command()
+@app.command(cls=_Command)
 def contact(
     case: Annotated[Path, typer.Argument(help="A rolling-contact case (TOML).")],
     out: OutOpt = Path("out-contact"),
 ) -> None:
-    """Solve one rolling-contact problem (Hertzian or from a gap; steady or transient)."""
+    """Solve one rolling-contact problem (Hertzian or from a gap; steady or transient); write
+    OUT/contact.nc and figures. A solve that does not converge is written marked converged = 0
+    and exits with status 1."""
     from railcorr.commands.contact import contact_command
 
     contact_command(case, out, console)
 
 
-@app.command()
+@app.command(cls=_Command)
 def sweep(
     sweep_file: Annotated[Path, typer.Argument(help="A sweep file (TOML): scenario, kind, grid.")],
     out: OutOpt = Path("out-sweep"),
@@ -273,7 +326,7 @@ def sweep(
     sweep_command(sweep_file, out, scheduler, workers, console)
 
 
-@app.command()
+@app.command(cls=_Command)
 def plot(
     results: Annotated[Path, typer.Argument(help="A results file written by railcorr (.nc).")],
     out: Annotated[
@@ -281,8 +334,9 @@ def plot(
         typer.Option("-o", "--out", callback=_out_dir, help="Directory for the figures."),
     ] = None,
 ) -> None:
-    """Figures from any results file railcorr wrote (results.nc, receptance.nc, contact.nc,
-    sweep.nc), chosen by its kind."""
+    """Figures from any results file railcorr wrote, chosen by its kind attribute: results.nc
+    (kind passage or evolution), receptance.nc (receptance), contact.nc (contact), sweep.nc
+    (sweep), growth.nc (growth)."""
     from railcorr.commands.plot import plot_command
 
     plot_command(results, out, console)
@@ -318,7 +372,8 @@ def main() -> None:
         app()
     except (ScenarioError, RailcorrError) as e:
         err_console.print(f"[bold red]error:[/] {escape(str(e))}", highlight=False, soft_wrap=True)
-        sys.exit(2)
+        # 2: input refused; 1 (NotConverged): computed and written, but not converged
+        sys.exit(getattr(e, "exit_code", 2))
 
 
 if __name__ == "__main__":
