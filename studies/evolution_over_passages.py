@@ -37,7 +37,7 @@ from pathlib import Path
 
 import numpy as np
 import xarray as xr
-from railcorr.evolution import RAIL_OF_WHEEL, evolution_dataset, worn
+from railcorr.evolution import RAIL_OF_WHEEL, evolution_dataset, worn_part
 from railcorr.growth import _across, _surfaces
 from railcorr.passage import linear_spectrum
 from railcorr.scenario import Scenario
@@ -112,11 +112,9 @@ def report(run: Path, growth: bool, after: tuple[int, ...] = ()) -> None:
     ds = load(run)
     sc = json.loads(ds.attrs["scenario"])
     z0, z1 = float(ds.attrs["wear_zone_start"]), float(ds.attrs["wear_zone_end"])
-    # the surface grid runs ~10 mm past the zone's ends, where the wear tapers off over a patch
-    # length: keep the fully worn interior (one potential-area length in from each end)
-    trim = sc["contact"]["grid_nx"] * sc["contact"]["grid_dx"]
-    ds = worn(ds)
-    ds = ds.sel(x=(ds["x"] >= z0 + trim) & (ds["x"] <= z1 - trim))
+    # the worn part of the zone (railcorr.evolution.worn_part: one potential-area length in
+    # from each end, where the wear tapers off), as the summary and the figures read it
+    ds = worn_part(ds)
     n = int(ds.attrs.get("passages_per_step", sc["wear"]["passages_per_step"]))
     lam = float(sc["corrugation"]["wavelength"])
     passages = [int(p) for p in ds["passage"].values]

@@ -570,11 +570,11 @@ WORN = 0.5
 
 
 def worn(ds: xr.Dataset) -> xr.Dataset:
-    """The part of the surface grid along the rail that the wheels fully wore: from the first to
-    the last x where the deepest wear across the head (over wheels and passages) reaches
-    ``WORN`` of its median over the worn x. The grid runs past the wear zone by the patches'
-    half length, where the wear tapers off as the patches leave it; the constant part of a
-    pattern (its mean along the rail) and its waves are taken over the fully worn part only."""
+    """The extent of the growth spectrum (``railcorr.growth``): from the first to the last x
+    where the deepest wear across the head (over wheels and passages) reaches ``WORN`` of its
+    median over the worn x. The spectrum tapers its ends with a Hann window, so the patches'
+    tapered wear at the zone's ends weighs little there; its numbers are recorded bitwise. Any
+    depth, wave or ratio read off the wear is read over ``worn_part`` instead."""
     if "wear_depth" not in ds or ds.sizes.get("x", 0) == 0:
         return ds
     m = np.asarray(ds["wear_depth"].max([d for d in ds["wear_depth"].dims if d != "x"]))
@@ -582,6 +582,45 @@ def worn(ds: xr.Dataset) -> xr.Dataset:
     if pos.size < 2:
         return ds
     idx = np.nonzero(m >= WORN * float(np.median(pos)))[0]
+    return ds.isel(x=slice(int(idx[0]), int(idx[-1]) + 1))
+
+
+def potential_area_length(ds: xr.Dataset) -> float:
+    """Length (m) along the rail of the potential contact area the wear is solved on:
+    ``contact.grid_nx`` x ``contact.grid_dx`` of the run's scenario."""
+    c = json.loads(ds.attrs["scenario"])["contact"]
+    return float(c["grid_nx"]) * float(c["grid_dx"])
+
+
+def worn_part(ds: xr.Dataset) -> xr.Dataset:
+    """The worn part of the wear zone: the zone (``wear_zone_start`` to ``wear_zone_end``)
+    without one potential-contact-area length (``potential_area_length``, 16.8 mm by default)
+    at each end. Everything that reads a depth, a wave or a ratio off the wear (the summary,
+    the wear figures, the sweeps' reductions, the studies) reads it over this part only.
+
+    Why one length at each end: a patch's wear is solved on the potential area as the wheel
+    rolls over the zone; at the zone's start the transient contact starts up from a patch with
+    no history of the positions before it, and at both ends the patch only partly covers the
+    surface grid (which runs past the zone by half a patch), so the wear tapers from nothing to
+    the full depth over about a patch length. Inside one full length from each end every cell
+    was worn by whole patches that had rolled a whole patch length before it. Read with the
+    tapered ends, the peak to trough of the undulatory wear is that of the taper, not of a wave
+    (default case: 2.6 / 2.7 / 0.54 / 0.80 nm for wheels 1-4, against 0.97 / 2.1 / 0.11 / 0.17 nm
+    inside); the inside figures do not change when the cut grows from one to six lengths.
+
+    RailcorrError (one line) when the zone is not longer than two lengths: no worn part."""
+    if "wear_depth" not in ds or ds.sizes.get("x", 0) == 0:
+        return ds
+    z0, z1 = float(ds.attrs["wear_zone_start"]), float(ds.attrs["wear_zone_end"])
+    cut = potential_area_length(ds)
+    x = np.asarray(ds["x"], dtype=float)
+    idx = np.nonzero((x >= z0 + cut - 1e-9) & (x <= z1 - cut + 1e-9))[0]
+    if idx.size < 2:
+        raise RailcorrError(
+            f"wear zone {z0:g}-{z1:g} m ({z1 - z0:.4g} m long): its worn part leaves out one "
+            f"potential-contact-area length (contact.grid_nx x contact.grid_dx = {cut:.4g} m) "
+            f"at each end, so the zone must be longer than {2 * cut:.4g} m (wear.zone_length)"
+        )
     return ds.isel(x=slice(int(idx[0]), int(idx[-1]) + 1))
 
 
@@ -613,10 +652,12 @@ def wave_depth(w: xr.DataArray) -> xr.DataArray:
 
 def wavelength_of(ds: xr.Dataset) -> float:
     """The wavelength (m) whose shift along the rail is followed: the initial corrugation's, or
-    else the dominant wavelength of the first passage's undulatory wear of wheel 1."""
+    else the dominant wavelength of the first passage's undulatory wear of wheel 1 over the worn
+    part (``worn_part``)."""
     c = json.loads(ds.attrs["scenario"])["corrugation"]
     if c["kind"] != "none" and c["depth"] > 0:
         return float(c["wavelength"])
+    ds = worn_part(ds)
     m = np.asarray(max_undulatory_depth(ds["wear_depth"].isel(passage=0).sel(wheel=1)))
     x = np.asarray(ds["x"])
     if m.size < 8:
@@ -641,8 +682,8 @@ def wave_shift(ds: xr.Dataset, variable: str = "wear_depth") -> xr.DataArray:
     """Shift along the rail (m, + forward: the direction of travel) of the undulatory wear's
     wave of each passage from the first passage's (S_w of paper Figs. 18, 19), per wheel
     (``wear_depth``) or rail (``rail_profile_change``): the position of the deepest point of its
-    harmonic at ``wavelength_of(ds)``, unwrapped over the passages."""
-    ds = worn(ds)
+    harmonic at ``wavelength_of(ds)``, unwrapped over the passages; over ``worn_part``."""
+    ds = worn_part(ds)
     lam = wavelength_of(ds)
     x = np.asarray(ds["x"], dtype=float)
     da = ds[variable]
@@ -681,6 +722,8 @@ __all__ = [
     "passage_dataset",
     "undulatory",
     "wave_depth",
+    "potential_area_length",
     "worn",
+    "worn_part",
     "wave_shift",
 ]

@@ -62,6 +62,11 @@ class Summary:
         return out
 
 
+def _mm1(x: float) -> float:
+    """`x` (m) in mm rounded to 0.1 mm, a shift that rounds to nothing as +0.0 (not -0.0)."""
+    return round(x * 1e3, 1) + 0.0
+
+
 def _kn(x: float) -> str:
     return "–" if not np.isfinite(x) else f"{x / 1e3:.1f}"
 
@@ -349,7 +354,7 @@ def evolution_summary(ds: xr.Dataset) -> Summary:
                 f"shift of the undulatory wear's {lam * 1e3:g} mm wave from passage {p[0]} to "
                 f"{p[-1]} (S_w, + forward), wheels 1-4: "
                 + ", ".join(
-                    f"{float(sh.sel(passage=p[-1], wheel=w)) * 1e3:+.1f}" for w in (1, 2, 3, 4)
+                    f"{_mm1(float(sh.sel(passage=p[-1], wheel=w))):+.1f}" for w in (1, 2, 3, 4)
                 )
                 + " mm"
                 + (
@@ -409,9 +414,9 @@ def _wear_table(ds: xr.Dataset, passages: list[int]) -> Table:
     """The wear of each of `passages` per wheel (nm): its constant part (the deepest wear across
     the head, mean along the fully worn zone) and its undulatory part (peak to trough of the
     maximum undulatory depth, paper Figs. 16, 19)."""
-    from railcorr.evolution import wave_depth, worn
+    from railcorr.evolution import wave_depth, worn_part
 
-    wd = worn(ds)["wear_depth"]
+    wd = worn_part(ds)["wear_depth"]
     mean = wd.max("y").mean("x")  # the constant wear: deepest across the head, mean along
     wave = wave_depth(wd)
     t = Table(
@@ -451,7 +456,7 @@ def _single_passage_wear(ds: xr.Dataset, sc: dict, out: Summary) -> None:
     """The wear lines of a single passage (``railcorr.run`` with wear): the wear per wheel, the
     stick share, the leading against the trailing wheels' undulatory wear, the material removed;
     the paper's statements beside them where the case is the paper's (Section 3.1, 0.01 mm)."""
-    from railcorr.evolution import wave_depth, worn
+    from railcorr.evolution import wave_depth, worn_part
 
     if not int(ds.attrs.get("wear", 0)) or "wear_depth" not in ds:
         note = ds.attrs.get("wear_note")
@@ -468,7 +473,7 @@ def _single_passage_wear(ds: xr.Dataset, sc: dict, out: Summary) -> None:
         + ", ".join("–" if not np.isfinite(x) else f"{x:.2f}" for x in share)
         + (f" (paper: {paper.STICK_SHARE_TEXT})" if case else "")
     )
-    wave = wave_depth(worn(ds)["wear_depth"]).sel(passage=p0)
+    wave = wave_depth(worn_part(ds)["wear_depth"]).sel(passage=p0)
     ratio = [
         float(wave.sel(wheel=a)) / float(wave.sel(wheel=b))
         if float(wave.sel(wheel=b)) > 0

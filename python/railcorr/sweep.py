@@ -257,10 +257,10 @@ def _evolution_run(sc: Scenario, options: dict[str, Any]) -> xr.Dataset:
 
 
 def _evolution_reduce(ds: xr.Dataset) -> xr.Dataset:
-    from railcorr.evolution import wave_depth, wave_shift, worn
+    from railcorr.evolution import wave_depth, wave_shift, worn_part
     from railcorr.summary import _load_amplitude
 
-    wd = worn(ds)["wear_depth"]
+    wd = worn_part(ds)["wear_depth"]
     depth = wave_depth(wd)
     last = ds["passage"].values[-1]
     first = ds["passage"].values[0]

@@ -22,7 +22,7 @@ from railcorr.evolution import (
     undulatory,
     wave_depth,
     wave_shift,
-    worn,
+    worn_part,
 )
 from railcorr.passage import linear_spectrum
 from railcorr.plots.base import Figures, NotDrawable, collect, new_figure, scenario_of, wear_zone
@@ -150,7 +150,7 @@ def wear_patterns(ds: xr.Dataset):
     wear together, over the first 150 mm of the wear zone (paper Fig. 17: left column the high
     rail under wheels 1 and 3)."""
     _need(ds, "wear_depth")
-    ds = worn(ds)
+    ds = worn_part(ds)
     p0 = int(ds["passage"].values[0])
     return _pattern_grid(
         ds,
@@ -166,7 +166,7 @@ def undulatory_wear_patterns(ds: xr.Dataset):
     """Undulatory wear of the first passage by each wheel: the constant wear (its mean along
     the rail at each y) taken off, over the first 150 mm of the wear zone."""
     _need(ds, "wear_depth")
-    ds = worn(ds)
+    ds = worn_part(ds)
     p0 = int(ds["passage"].values[0])
     return _pattern_grid(
         ds,
@@ -194,7 +194,7 @@ def corrugation_evolution(ds: xr.Dataset):
     part taken off, over the first 150 mm of the wear zone (paper Fig. 18): the initial
     irregularity (if the file holds it) plus wheel 1's accumulated wear."""
     _need(ds, "wear_depth")
-    ds = worn(ds)
+    ds = worn_part(ds)
     ps = _pick(ds)
     fig, axes = new_figure(len(ps), 1, size=(10, 2.6 * len(ps) + 0.8), sharex=True)
     axes = np.atleast_1d(axes)
@@ -225,7 +225,7 @@ def accumulated_wear_last(ds: xr.Dataset):
     plus that wheel's accumulated wear), constant part taken off, over the whole wear zone
     (paper Figs. 22, 23: long wavelengths such as the ~580 mm of the sleeper pitch show here)."""
     _need(ds, "wear_depth")
-    ds = worn(ds)
+    ds = worn_part(ds)
     last = int(ds["passage"].values[-1])
     return _pattern_grid(
         ds,
@@ -242,7 +242,7 @@ def max_undulatory_wear(ds: xr.Dataset):
     at each x the deepest wear across the head, its mean along the rail taken off (paper
     Fig. 16); the whole zone and its first 150 mm."""
     _need(ds, "wear_depth")
-    ds = worn(ds)
+    ds = worn_part(ds)
     p0 = int(ds["passage"].values[0])
     m = max_undulatory_depth(ds["wear_depth"].sel(passage=p0))
     wz0, close = _close(ds)
@@ -270,7 +270,7 @@ def max_undulatory_wear_evolution(ds: xr.Dataset):
     irregularity if held, plus wheel 1's accumulated wear) after the first, a middle and the last
     passage, over the first 150 mm of the wear zone (paper Fig. 19)."""
     _need(ds, "wear_depth")
-    ds = worn(ds)
+    ds = worn_part(ds)
     wz0, close = _close(ds)
     x = (np.asarray(ds["x"])[close] - wz0) * 1e3
     acc = _accumulated(ds, 1)
@@ -299,7 +299,7 @@ def wave_over_passages(ds: xr.Dataset):
     each passage adds, and the shift along the rail of its wave from the first passage's
     (S_w, + forward)."""
     _need(ds, "wear_depth")
-    ds = worn(ds)
+    ds = worn_part(ds)
     if ds.sizes["passage"] < 2:
         raise NotDrawable("one passage: no evolution over passages")
     p = np.asarray(ds["passage"])
