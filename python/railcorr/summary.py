@@ -27,6 +27,24 @@ from railcorr.scenario import track_zones
 SATURATED = 0.99
 """|F_t| / (f N) at and above which a wheel is said to be in full slip (Coulomb limit)."""
 
+SETTLING_SPANS = 2.0
+"""Sleeper spans after the run's start left out of the reported peaks of the normal load. A run
+starts from quasi-static curving on a track at rest; the wheelsets then settle onto the moving
+track and ring at the wheelset-on-track (P2) resonance, about 35-40 Hz (the paper's f_A), the
+slowest the normal load rings at. Two spans (1.2 m, 54 ms at 80 km/h) are two periods of it; the
+start transient measured (wheel 3's first sample of 120 kN against 79 kN after it, preset
+jin2006-growth from 98.7 m) is gone within 0.1 m. The vehicle's body modes (0.4-1 Hz) are not
+excited by the start (it is their steady curving state) and are not waited for."""
+
+BAND = (0.5, 2.0)
+"""Ratios of a run's Table-3 value to the paper's outside which the summary flags the value;
+docs/validation.md ("Passage", "The disagreements with the paper, by experiment") discusses
+them."""
+
+STILL = 0.01
+"""Share of the initial irregularity's peak to trough below which an evolution's accumulated
+undulatory wear counts as no evolution (the summary then says why)."""
+
 
 @dataclass
 class Table:
@@ -92,10 +110,12 @@ def passage_summary(ds: xr.Dataset) -> Summary:
         "static wheel loads on the tangent: " + ", ".join(f"{x / 1e3:.2f}" for x in sl) + " kN"
     )
     n = ds["normal_load"]
+    settled, settle_m, settle_why = _settled(ds, sc)
     lines.append(
-        "normal load over the run, min/max (kN): "
+        f"normal load over the run {settle_why}, min/max (kN): "
         + "; ".join(
-            f"wheel {w}: {_kn(float(n.sel(wheel=w).min()))}/{_kn(float(n.sel(wheel=w).max()))}"
+            f"wheel {w}: {_kn(float(np.min(_at(n, w, settled))))}/"
+            f"{_kn(float(np.max(_at(n, w, settled))))}"
             for w in (1, 2, 3, 4)
         )
     )
@@ -154,17 +174,37 @@ def passage_summary(ds: xr.Dataset) -> Summary:
                 (f"lateral, paper ({depth * 1e3:g} mm)", row["lateral"] + [float("nan")] * 2)
             )
         out.tables.append(t)
+        flagged = _flags(t)
+        if flagged:
+            out.warnings.append(
+                f"Table 3: {len(flagged)} value(s) outside {BAND[0]:g}-{BAND[1]:g} times the "
+                "paper's (this run / paper): " + ", ".join(flagged) + "; docs/validation.md "
+                '("Passage", "The disagreements with the paper, by experiment") says why'
+            )
         if not in_zone[1]:
             lines.append(
                 "the trailing wheelset does not reach the wear zone: W-t, R-3, R-4 are blank"
             )
-        loads = []
+        loads, unsettled = [], []
         for w in (1, 2, 3, 4):
             m = np.asarray(wear_zone_mask(ds, 1 if w <= 2 else 2))
             if m.any():
+                if (m & settled).any():
+                    m = m & settled
+                elif settled.any():
+                    unsettled.append(w)
                 x = np.asarray(n.sel(wheel=w))[m]
                 loads.append(f"wheel {w}: {_kn(x.min())} to {_kn(x.max())}")
-        lines.append("normal load in the wear zone, min to max (kN): " + "; ".join(loads))
+        lines.append(
+            f"normal load in the wear zone {settle_why}, min to max (kN): "
+            + "; ".join(loads)
+            + (
+                f" (wheel(s) {', '.join(map(str, unsettled))} leave the zone within the first "
+                f"{settle_m:.3g} m: their start transient included)"
+                if unsettled
+                else ""
+            )
+        )
         try:
             f, a = linear_spectrum(ds, 1)
             lines.append(_spectrum_line(f, a, sc, curving_diff))
@@ -183,6 +223,52 @@ def passage_summary(ds: xr.Dataset) -> Summary:
         f" {ds.attrs['run_seconds']:.1f} s"
     )
     out.warnings.extend(_passage_warnings(ds))
+    return out
+
+
+def _settled(ds: xr.Dataset, sc: dict) -> tuple[np.ndarray, float, str]:
+    """The samples after the start's settling length (``SETTLING_SPANS`` sleeper spans of bogie
+    travel), the length (m), and the words that say so; all samples (and words saying the
+    transient is in) when the run is no longer than it."""
+    s = np.asarray(ds["distance"], dtype=float)
+    length = SETTLING_SPANS * float(sc["sleeper"]["spacing"])
+    keep = s >= s[0] + length if s.size else np.zeros(0, dtype=bool)
+    if keep.any():
+        return (
+            keep,
+            length,
+            (
+                f"after the run's first {length:.3g} m ({SETTLING_SPANS:g} sleeper spans, for "
+                "the start to settle)"
+            ),
+        )
+    return (
+        np.ones(s.size, dtype=bool),
+        length,
+        (f"(no longer than the start's settling length {length:.3g} m: start transient included)"),
+    )
+
+
+def _at(n: xr.DataArray, wheel: int, mask: np.ndarray) -> np.ndarray:
+    v = np.asarray(n.sel(wheel=wheel))[mask]
+    return v if v.size else np.array([np.nan])
+
+
+def _flags(t: Table) -> list[str]:
+    """The values of a Table-3 table whose ratio to the paper's lies outside ``BAND``: one text
+    per value ("vertical Slp 0.30x")."""
+    rows = dict(t.rows)
+    out = []
+    for k in ("vertical", "lateral"):
+        run = next((v for label, v in rows.items() if label == f"{k}, this run"), None)
+        ref = next((v for label, v in rows.items() if label.startswith(f"{k}, paper")), None)
+        if run is None or ref is None:
+            continue
+        for c, a, b in zip(t.columns, run, ref, strict=True):
+            if np.isfinite(a) and np.isfinite(b) and b > 0:
+                r = a / b
+                if not BAND[0] <= r <= BAND[1]:
+                    out.append(f"{k} {c} {r:.2g}x")
     return out
 
 
@@ -372,6 +458,9 @@ def evolution_summary(ds: xr.Dataset) -> Summary:
             "material removed over the passages: high rail "
             f"{float(m.sel(rail=1)) * 1e3:.4g} g, low rail {float(m.sel(rail=2)) * 1e3:.4g} g"
         )
+    still = _no_evolution(ds, sc)
+    if still:
+        lines.append(still)
     amp = _load_amplitude(ds)
     if amp is not None:
         first, last = amp
@@ -408,6 +497,41 @@ def evolution_summary(ds: xr.Dataset) -> Summary:
         )
     out.warnings.extend(warnings_of(ds))
     return out
+
+
+def _no_evolution(ds: xr.Dataset, sc: dict) -> str | None:
+    """Why an evolution shows none, or None: when the undulatory wear accumulated over all the
+    passages (worn part, deepest wheel) stays below ``STILL`` of the initial irregularity's peak
+    to trough, the surface the later passages run on is the first one's, and their loads and
+    wave are the first passage's."""
+    from railcorr.evolution import wave_depth, worn_part
+
+    if "rail_initial_depth" not in ds or "wear_depth" not in ds:
+        return None
+    try:
+        part = worn_part(ds)
+    except RailcorrError:
+        return None
+    init = part["rail_initial_depth"]
+    init = init.isel(passage=0) if "passage" in init.dims else init
+    per = int(ds.attrs.get("passages_per_step", 1))
+    acc = wave_depth(part["wear_depth"].sum("passage") * per)
+    d0 = float(wave_depth(init).max())
+    worst = int(np.argmax(acc.values))
+    a = float(acc.isel(wheel=worst))
+    if not (d0 > 0 and a < STILL * d0):
+        return None
+    n = ds.sizes["passage"] * per
+    return (
+        f"no visible evolution: the {n} passage(s) wore at most {a * 1e9:.3g} nm of undulatory "
+        f"depth (wheel {int(acc['wheel'][worst])}), {a / d0:.2g} of the initial irregularity's "
+        f"{d0 * 1e6:.3g} µm peak to trough, so every passage runs on the first one's surface "
+        f"and its loads and wave are the first one's: with wear.coefficient = "
+        f"{sc['wear']['coefficient']:g} kg/(N m) and {per} real passage(s) per simulated one, "
+        'a passage wears nanometres at most; docs/validation.md "Evolution over passages" runs '
+        "the scaled study studies/evolution_scaled.toml (wear.passages_per_step), whose surface "
+        "does evolve"
+    )
 
 
 def _wear_table(ds: xr.Dataset, passages: list[int]) -> Table:
