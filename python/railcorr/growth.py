@@ -287,6 +287,69 @@ def cross_spectra(
     return c, rr, ww
 
 
+def rate_scale(ds: xr.Dataset) -> tuple[float, int]:
+    """The one scale the summary's tables and the figures show a growth file's rates in: the
+    factor the rates are multiplied by and its exponent e (the numbers shown are in units of
+    10^e per passage; e a multiple of 3), from the largest |rate| of any seed, wheel or rail in
+    the resolvable bands. (1.0, 0) when there is none."""
+    ok = ds["resolvable"].values.astype(bool) if "resolvable" in ds else None
+    vals = [
+        np.asarray(ds[v].values, dtype=float)[..., ok]
+        for v in ("growth", "growth_rail")
+        if v in ds and ok is not None and ok.any()
+    ]
+    m = max((float(np.nanmax(np.abs(v))) for v in vals if np.isfinite(v).any()), default=0.0)
+    if not np.isfinite(m) or m == 0.0:
+        return 1.0, 0
+    e = int(np.floor(np.log10(m) / 3.0) * 3)
+    return 10.0 ** (-e), e
+
+
+def rate_unit(e: int) -> str:
+    """The unit of rates shown at exponent `e` (``rate_scale``): "1e-6 per passage"."""
+    return "per passage" if e == 0 else f"1e{e} per passage"
+
+
+def rate_text(rate: float, e: int) -> str:
+    """A rate (per passage) in the scale of exponent `e` (``rate_scale``): "-76.8e-6 per
+    passage"."""
+    return f"{rate * 10.0 ** (-e):.3g}" + (f"e{e}" if e else "") + " per passage"
+
+
+PINNED_PINNED_TOLERANCE = 0.02
+"""Relative difference between the receptance's vertical pinned-pinned frequency and its closed
+form beyond which the summary and the figures say the receptance is too coarse for it (the
+preset's receptance meets the closed form within 0.3 %, docs/validation.md "Track")."""
+
+
+def pinned_pinned_caveat(ds: xr.Dataset) -> str | None:
+    """Why the receptance's vertical pinned-pinned frequency is far from its closed form, or
+    None when it is not: a receptance of few spans and modes (the scenario's ``receptance``
+    table) truncates the rail's bending waves of wavelength 2 l_s, and a coarse frequency step
+    misses the peak."""
+    a, b = (
+        ds.attrs.get("pinned_pinned_vertical_hz"),
+        ds.attrs.get("pinned_pinned_closed_form_vertical_hz"),
+    )
+    if a is None or b is None or not (np.isfinite(a) and np.isfinite(b)) or b <= 0:
+        return None
+    d = float(a) / float(b) - 1.0
+    if abs(d) <= PINNED_PINNED_TOLERANCE:
+        return None
+    r = json.loads(ds.attrs["scenario"]).get("receptance", {}) if "scenario" in ds.attrs else {}
+    what = ", ".join(
+        f"{k} = {r[k]:g}{' Hz' if k == 'frequency_step' else ''}"
+        for k in ("spans", "modes_vertical", "frequency_step")
+        if k in r
+    )
+    return (
+        f"{abs(d) * 100:.0f} % {'below' if d < 0 else 'above'} the closed form: a coarse "
+        f"receptance ({what}) truncates the rail's bending waves of wavelength 2 l_s; the "
+        "jin2006 preset's receptance finds it within 1 % of the closed form (docs/validation.md "
+        '"Track")'
+    )
+
+
 def spectrum_of(ds: xr.Dataset) -> xr.Dataset:
     """From the depths along the rail of a growth Dataset, per band: growth, phase and shift per
     seed, their mean and spread over the seeds and the pooled estimate, per wheel and per rail.
@@ -870,6 +933,10 @@ __all__ = [
     "growth",
     "growth_dataset",
     "initial_depth",
+    "pinned_pinned_caveat",
+    "rate_scale",
+    "rate_text",
+    "rate_unit",
     "signed_irregularity",
     "spectrum_of",
     "third_octave_bands",

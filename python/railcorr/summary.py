@@ -670,7 +670,11 @@ def growth_summary(ds: xr.Dataset) -> Summary:
     if not ok.any():
         out.warnings.append("no band is resolvable: lengthen wear.zone_length or refine the grid")
         return out
+    from railcorr.growth import pinned_pinned_caveat, rate_scale, rate_text, rate_unit
+
     p = ds["passage"].values[0]
+    k, e = rate_scale(ds)
+    unit = rate_unit(e)
     cols = tuple(f"{c * 1e3:.3g}" for c in lam[ok])
     for who, sfx, names in (
         ("wheel", "", [f"wheel {w}" for w in ds["wheel"].values]),
@@ -678,20 +682,26 @@ def growth_summary(ds: xr.Dataset) -> Summary:
     ):
         m = ds[f"growth{sfx}_mean"].sel(passage=p).transpose(who, "band").values[:, ok]
         sd = ds[f"growth{sfx}_std"].sel(passage=p).transpose(who, "band").values[:, ok]
-        t = Table(f"growth rate per passage x 1e9 per {who} (passage {p}; band centre, mm)", cols)
+        t = Table(f"growth rate per {who}, in {unit} (passage {p}; columns: band centre, mm)", cols)
         for i, n in enumerate(names):
-            t.rows.append((f"{n} mean", list(m[i] * 1e9)))
+            t.rows.append((f"{n} mean", list(m[i] * k)))
             if seeds > 1:
-                t.rows.append((f"{n} std", list(sd[i] * 1e9)))
+                t.rows.append((f"{n} std", list(sd[i] * k)))
         out.tables.append(t)
         if who == "wheel":
+            freq = ds["passing_frequency"].values[ok]
             for i, n in enumerate(names):
-                j = int(np.nanargmax(m[i])) if np.isfinite(m[i]).any() else None
-                if j is not None:
-                    f = float(ds["passing_frequency"].values[ok][j])
+                if not np.isfinite(m[i]).any():
+                    continue
+                j = int(np.nanargmax(m[i]))
+                band = f"{lam[ok][j] * 1e3:.3g} mm ({float(freq[j]):.0f} Hz)"
+                rate = rate_text(float(m[i][j]), e)
+                if m[i][j] > 0:
+                    out.lines.append(f"{n}: fastest-growing band {band}, growth {rate}")
+                else:
                     out.lines.append(
-                        f"{n}: fastest-growing band {lam[ok][j] * 1e3:.3g} mm ({f:.0f} Hz), "
-                        f"growth {m[i][j]:.3g} per passage"
+                        f"{n}: nothing grows (every resolvable band's rate is negative: the "
+                        f"wear levels the roughness); the slowest decay {rate} at {band}"
                     )
     marks = [
         ("sleeper passing", "sleeper_passing_hz"),
@@ -699,10 +709,14 @@ def growth_summary(ds: xr.Dataset) -> Summary:
         ("vertical pinned-pinned (closed form)", "pinned_pinned_closed_form_vertical_hz"),
         ("coupled wheel/track resonances", "coupled_resonances_hz"),
     ]
+    caveat = pinned_pinned_caveat(ds)
     for label, attr in marks:
         if attr in ds.attrs:
             v = np.atleast_1d(np.asarray(ds.attrs[attr], dtype=float))
-            out.lines.append(f"{label}: " + ", ".join(f"{x:.0f}" for x in v) + " Hz")
+            line = f"{label}: " + ", ".join(f"{x:.0f}" for x in v) + " Hz"
+            if attr == "pinned_pinned_vertical_hz" and caveat:
+                line += f" (from the receptance; {caveat})"
+            out.lines.append(line)
     return out
 
 

@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
+from railcorr.growth import pinned_pinned_caveat, rate_scale, rate_unit
 from railcorr.plots.base import Figures, NotDrawable, collect, new_figure
 
 WHO = {
@@ -23,14 +24,17 @@ WHO = {
     "rail": {1: "rail 1 (high)", 2: "rail 2 (low)"},
 }
 
+CURVES = ("C0", "C1", "C2", "C3")
+"""Colours of the wheels' (and rails') curves, in order."""
+
 MARKS = (
-    # attribute, label, colour, line style
+    # attribute, label, colour, line style: colours none of the curves' (CURVES)
     ("sleeper_passing_hz", "sleeper passing v / l_s", "0.3", ":"),
-    ("pinned_pinned_vertical_hz", "vertical pinned-pinned (receptance)", "C3", "--"),
-    ("pinned_pinned_closed_form_vertical_hz", "vertical pinned-pinned (closed form)", "C3", ":"),
-    ("pinned_pinned_lateral_hz", "lateral pinned-pinned (receptance)", "C2", "--"),
-    ("receptance_peaks_vertical_hz", "vertical receptance peaks", "C4", "-."),
-    ("coupled_resonances_hz", "coupled wheel/track resonances", "C1", "-"),
+    ("pinned_pinned_vertical_hz", "vertical pinned-pinned (receptance)", "C5", "--"),
+    ("pinned_pinned_closed_form_vertical_hz", "vertical pinned-pinned (closed form)", "C5", ":"),
+    ("pinned_pinned_lateral_hz", "lateral pinned-pinned (receptance)", "C8", "--"),
+    ("receptance_peaks_vertical_hz", "vertical receptance peaks", "C6", "-."),
+    ("coupled_resonances_hz", "coupled wheel/track resonances", "C9", "-"),
 )
 
 
@@ -39,14 +43,6 @@ def _need(ds: xr.Dataset) -> None:
         raise NotDrawable("the file holds no growth rate per band")
     if not ds["resolvable"].values.astype(bool).any():
         raise NotDrawable("no band is resolvable (" + str(ds.attrs.get("resolution", "")) + ")")
-
-
-def _scale(values) -> tuple[float, str]:
-    m = float(np.nanmax(np.abs(values))) if np.size(values) else 0.0
-    if not np.isfinite(m) or m == 0.0:
-        return 1.0, ""
-    e = int(np.floor(np.log10(m) / 3.0) * 3)
-    return 10.0 ** (-e), ("" if e == 0 else f" × 1e{e}")
 
 
 def _marks(ax, ds: xr.Dataset, to_x) -> None:
@@ -58,6 +54,8 @@ def _marks(ax, ds: xr.Dataset, to_x) -> None:
         fs = np.atleast_1d(np.asarray(ds.attrs[attr], dtype=float))
         xs = [to_x(f) for f in fs if np.isfinite(f) and f > 0]
         xs = [x for x in xs if min(lo, hi) <= x <= max(lo, hi)]
+        if attr == "pinned_pinned_vertical_hz" and pinned_pinned_caveat(ds):
+            label += ", coarse: see the summary"
         for i, x in enumerate(xs):
             ax.axvline(
                 x,
@@ -79,12 +77,12 @@ def _spectrum(ds: xr.Dataset, who: str, against: str):
     mean = ds[f"growth{sfx}_mean"].sel(passage=p)
     std = ds[f"growth{sfx}_std"].sel(passage=p)
     per_seed = ds[f"growth{sfx}"].sel(passage=p)
-    k, unit = _scale(per_seed.values[..., ok])
+    k, e = rate_scale(ds)  # the summary's tables show the same scale
     lam = ds["band"].values
     x = lam * 1e3 if against == "wavelength" else ds["passing_frequency"].values
     fig, ax = new_figure(size=(9.0, 5.5))
     for i, w in enumerate(ds[who].values):
-        c = f"C{i}"
+        c = CURVES[i]
         m = mean.sel({who: w}).values * k
         s = std.sel({who: w}).values * k
         ax.plot(x[ok], m[ok], "o-", color=c, lw=1.2, ms=4, label=WHO[who][int(w)])
@@ -108,7 +106,7 @@ def _spectrum(ds: xr.Dataset, who: str, against: str):
     else:
         ax.set_xlabel("passing frequency v / λ (Hz)")
         _marks(ax, ds, lambda f: f)
-    ax.set_ylabel(f"growth rate per passage{unit} (-)")
+    ax.set_ylabel(f"growth rate, in {rate_unit(e)}")
     seeds = ds.sizes["seed"]
     ax.set_title(
         f"Growth rate of the roughness per passage, per {who}: in-phase wear / roughness per "
@@ -155,9 +153,14 @@ def phase(ds: xr.Dataset):
     for i, w in enumerate(ds["wheel"].values):
         ph = ds["phase_pooled"].sel(passage=p, wheel=w).values
         a1.plot(
-            lam[ok] * 1e3, np.degrees(ph[ok]), "o-", color=f"C{i}", ms=4, label=WHO["wheel"][int(w)]
+            lam[ok] * 1e3,
+            np.degrees(ph[ok]),
+            "o-",
+            color=CURVES[i],
+            ms=4,
+            label=WHO["wheel"][int(w)],
         )
-        a2.plot(lam[ok] * 1e3, (-ph / (2 * np.pi) * lam)[ok] * 1e3, "o-", color=f"C{i}", ms=4)
+        a2.plot(lam[ok] * 1e3, (-ph / (2 * np.pi) * lam)[ok] * 1e3, "o-", color=CURVES[i], ms=4)
     a1.axhline(0, color="k", lw=0.7)
     a2.axhline(0, color="k", lw=0.7)
     a1.set_ylabel("phase arg(W R*) (deg)")
