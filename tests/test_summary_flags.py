@@ -59,6 +59,24 @@ def test_table3_values_outside_half_to_twice_the_papers_are_flagged(passage, mon
     assert ", ".join(want) in flag[0] and "docs/validation.md" in flag[0]
 
 
+def test_a_leading_to_trailing_ratio_far_from_the_papers_is_flagged(passage, monkeypatch):
+    # the bitwise passage's ratios (about 3 and 1.1) set beside a paper's value as if its case
+    monkeypatch.setattr(paper, "wear_case", lambda sc: True)
+    line = _line(passage_summary(passage).text(), "undulatory wear of the leading over")
+    hi, lo = (float(v) for v in re.findall(r"wheel \d / wheel \d ([0-9.e+-]+)", line))
+    assert hi / lo > 2.5
+
+    def flags(reference):
+        monkeypatch.setattr(paper, "LEADING_TO_TRAILING_WAVE", reference)
+        s = passage_summary(passage)
+        return [w for w in s.warnings if w.startswith("undulatory wear of the leading")]
+
+    assert not flags((hi * lo) ** 0.5)  # both within 0.5-2 times
+    (flag,) = flags(hi)  # the low rail's 2.5 times below
+    assert f"outside 0.5-2 times the paper's about {hi:g} (Fig. 16)" in flag
+    assert "docs/validation.md" in flag
+
+
 def test_no_flag_without_the_papers_row(passage):
     assert not [w for w in passage_summary(passage).warnings if w.startswith("Table 3:")]
     assert summary.BAND == (0.5, 2.0)

@@ -254,6 +254,10 @@ def _at(n: xr.DataArray, wheel: int, mask: np.ndarray) -> np.ndarray:
     return v if v.size else np.array([np.nan])
 
 
+def _in_band(r: float) -> bool:
+    return BAND[0] <= r <= BAND[1]
+
+
 def _flags(t: Table) -> list[str]:
     """The values of a Table-3 table whose ratio to the paper's lies outside ``BAND``: one text
     per value ("vertical Slp 0.30x")."""
@@ -267,7 +271,7 @@ def _flags(t: Table) -> list[str]:
         for c, a, b in zip(t.columns, run, ref, strict=True):
             if np.isfinite(a) and np.isfinite(b) and b > 0:
                 r = a / b
-                if not BAND[0] <= r <= BAND[1]:
+                if not _in_band(r):
                     out.append(f"{k} {c} {r:.2g}x")
     return out
 
@@ -609,6 +613,15 @@ def _single_passage_wear(ds: xr.Dataset, sc: dict, out: Summary) -> None:
         f"wheel 1 / wheel 3 {ratio[0]:.2g}, low rail wheel 2 / wheel 4 {ratio[1]:.2g}"
         + (f" (paper Fig. 16: about {paper.LEADING_TO_TRAILING_WAVE:g})" if case else "")
     )
+    off = [r for r in ratio if np.isfinite(r) and not _in_band(r / paper.LEADING_TO_TRAILING_WAVE)]
+    if case and off:
+        out.warnings.append(
+            "undulatory wear of the leading over the trailing wheel "
+            + " and ".join(f"{r:.2g}" for r in ratio)
+            + f", outside {BAND[0]:g}-{BAND[1]:g} times the paper's about "
+            f"{paper.LEADING_TO_TRAILING_WAVE:g} (Fig. 16); docs/validation.md (\"The paper's "
+            'case, first passage") says why'
+        )
     if "wear_mass" in ds:
         m = ds["wear_mass"].sel(passage=p0)
         lines.append(
