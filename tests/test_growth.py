@@ -343,7 +343,8 @@ def test_the_growth_file_is_drawn_and_reported(runs, tmp_path):
     assert all(q.stat().st_size > 10_000 for q in paths)
     html = write_report(ds, tmp_path / "report.html", "railcorr growth", figures=plots.figures(ds))
     text = html.read_text()
-    assert "growth rate per passage" in text and "not resolvable" in text
+    assert "growth rate per wheel, in 1e-" in text and "per passage" in text
+    assert "not resolvable" in text
 
 
 SMALL_TOML = EXAMPLE.read_text()
