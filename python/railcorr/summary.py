@@ -540,7 +540,7 @@ def _no_evolution(ds: xr.Dataset, sc: dict) -> str | None:
 
 def _wear_table(ds: xr.Dataset, passages: list[int]) -> Table:
     """The wear of each of `passages` per wheel (nm): its constant part (the deepest wear across
-    the head, mean along the fully worn zone) and its undulatory part (peak to trough of the
+    the head, mean along the worn part ``worn_part``) and its undulatory part (peak to trough of the
     maximum undulatory depth, paper Figs. 16, 19)."""
     from railcorr.evolution import wave_depth, worn_part
 
