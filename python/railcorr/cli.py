@@ -342,7 +342,7 @@ def plot(
     plot_command(results, out, console)
 
 
-@app.command()
+@app.command(cls=_Command)
 def export(
     results: Annotated[Path, typer.Argument(help="A results file written by railcorr (.nc).")],
     out: Annotated[
