@@ -1,4 +1,4 @@
-"""Golden scalars of the default preset (STYLE.md: reference values with dates).
+"""Golden scalars of the default preset: reference values with the date each was recorded.
 
 An unintended change to the physics changes one of these; an intended one is recorded here with
 its date and reason. The values are railcorr's own (regression), not the paper's: the physics is

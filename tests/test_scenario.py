@@ -86,7 +86,7 @@ BAD = [
     ),
     (
         'preset = "jin2006"\n[track_model]\nmodes_vertical = 2.5\n',
-        "track_model.modes_vertical = 2.5: wrong type, expected a integer",
+        "track_model.modes_vertical = 2.5: wrong type, expected an integer",
     ),
     (
         'preset = "jin2006"\n[track_model]\nspans = 1\n',

@@ -1,6 +1,6 @@
 //! The machinery of the scenario schema: field metadata, value checking, and the `section!`
 //! macro that declares a section once — its Rust struct, defaults, units, allowed values and
-//! documentation all come from that one declaration (STYLE.md: one source of truth).
+//! documentation all come from that one declaration (one source of truth).
 
 use serde_json::{Map, Value};
 use std::fmt;
@@ -179,8 +179,13 @@ fn wrong_type(key: &str, v: &Value, meta: &FieldMeta) -> ScenarioError {
     ScenarioError::new(
         key,
         format!(
-            "{key} = {}: wrong type, expected a {}{unit} ({})",
+            "{key} = {}: wrong type, expected {} {}{unit} ({})",
             shown(v),
+            if meta.kind.name().starts_with(['a', 'e', 'i', 'o', 'u']) {
+                "an"
+            } else {
+                "a"
+            },
             meta.kind.name(),
             meta.allowed.describe()
         ),
