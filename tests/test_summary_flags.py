@@ -86,7 +86,7 @@ def test_an_evolution_without_evolution_says_why():
     evo = bitwise_cases.evolution()["evolution"]
     text = evolution_summary(evo).text()
     line = _line(text, "no visible evolution:")
-    assert "the 2 passage(s) wore at most 0.0244 nm of undulatory depth (wheel 1)" in line
+    assert "the 2 passages wore at most 0.0244 nm of undulatory depth (wheel 1)" in line
     assert "4.99 µm peak to trough" in line and "wear.coefficient = 1e-09" in line
     assert '"Evolution over passages"' in line and "studies/evolution_scaled.toml" in line
     # scaled so that the wear is a tenth of the initial irregularity: an evolution, no such line

@@ -80,6 +80,11 @@ class Summary:
         return out
 
 
+def _count(n: int, noun: str) -> str:
+    """`n` and the noun in the number it takes: "1 wheel", "2 wheels"."""
+    return f"{n} {noun}" if n == 1 else f"{n} {noun}s"
+
+
 def _mm1(x: float) -> float:
     """`x` (m) in mm rounded to 0.1 mm, a shift that rounds to nothing as +0.0 (not -0.0)."""
     return round(x * 1e3, 1) + 0.0
@@ -146,7 +151,7 @@ def passage_summary(ds: xr.Dataset) -> Summary:
         if full:
             out.warnings.append(
                 "creep forces saturated (full slip, |F_t| >= "
-                f"{SATURATED:g} f N) in the circle at wheel(s) "
+                f"{SATURATED:g} f N) in the circle at {_count(len(full), 'wheel')} "
                 + ", ".join(str(w) for w in full)
                 + ": the tangential forces there are friction-limited, not creep-driven"
             )
@@ -199,7 +204,8 @@ def passage_summary(ds: xr.Dataset) -> Summary:
             f"normal load in the wear zone {settle_why}, min to max (kN): "
             + "; ".join(loads)
             + (
-                f" (wheel(s) {', '.join(map(str, unsettled))} leave the zone within the first "
+                f" ({_count(len(unsettled), 'wheel')} {', '.join(map(str, unsettled))} "
+                f"{'leaves' if len(unsettled) == 1 else 'leave'} the zone within the first "
                 f"{settle_m:.3g} m: their start transient included)"
                 if unsettled
                 else ""
@@ -375,7 +381,8 @@ def sweep_summary(ds: xr.Dataset) -> Summary:
     dims = [d.strip() for d in str(ds.attrs.get("sweep_dims", "")).split(",") if d.strip()]
     out.lines.append(
         f"sweep of kind {ds.attrs.get('sweep_kind', '?')} over {ds.attrs.get('swept_keys', '')}"
-        f" ({' x '.join(str(ds.sizes[d]) for d in dims)} = {ds.attrs.get('points', '?')} points)"
+        f" ({' x '.join(str(ds.sizes[d]) for d in dims)} = "
+        f"{_count(int(ds.attrs.get('points', 0)), 'point')})"
     )
     for d in dims:
         for c, da in ds.coords.items():
@@ -527,11 +534,13 @@ def _no_evolution(ds: xr.Dataset, sc: dict) -> str | None:
         return None
     n = ds.sizes["passage"] * per
     return (
-        f"no visible evolution: the {n} passage(s) wore at most {a * 1e9:.3g} nm of undulatory "
+        f"no visible evolution: {'the' if n > 1 else 'its'} {_count(n, 'passage')} wore at most "
+        f"{a * 1e9:.3g} nm of undulatory "
         f"depth (wheel {int(acc['wheel'][worst])}), {a / d0:.2g} of the initial irregularity's "
         f"{d0 * 1e6:.3g} µm peak to trough, so every passage runs on the first one's surface "
         f"and its loads and wave are the first one's: with wear.coefficient = "
-        f"{sc['wear']['coefficient']:g} kg/(N m) and {per} real passage(s) per simulated one, "
+        f"{sc['wear']['coefficient']:g} kg/(N m) and {_count(per, 'real passage')} per "
+        "simulated one, "
         'a passage wears nanometres at most; docs/validation.md "Evolution over passages" runs '
         "the scaled study studies/evolution_scaled.toml (wear.passages_per_step), whose surface "
         "does evolve"
@@ -660,7 +669,7 @@ def growth_summary(ds: xr.Dataset) -> Summary:
     seeds = ds.sizes["seed"]
     out.lines.append(
         f"growth-rate spectrum from {seeds} run{'s' if seeds > 1 else ''} (roughness.seed "
-        f"{ds.attrs.get('seeds', '')}) of {ds.sizes['passage']} passage(s)"
+        f"{ds.attrs.get('seeds', '')}) of {_count(ds.sizes['passage'], 'passage')}"
         + {
             "antisymmetric": ", each on +R and -R: wear (W(+R) - W(-R)) / 2",
             "reference": ", the smooth-rail reference's wear taken off",
