@@ -22,6 +22,18 @@ from railcorr.errors import ScenarioError
 
 DEFAULT_PRESET = "jin2006"
 
+PATH_KEYS: tuple[tuple[str, str], ...] = (
+    ("vehicle", "wheel_profile"),
+    ("rail", "rail_profile"),
+    ("roughness", "file_high"),
+    ("roughness", "file_low"),
+)
+"""The scenario's keys whose value may be the path of a file (section, key)."""
+
+BUILTIN_PROFILES = ("S1002", "LMA", "UIC60", "CHN60")
+"""The engine's built-in profile names (case-insensitive, ``Profile::builtin``): a profile key
+holding one of them is a name, never a path."""
+
 
 @cache
 def schema() -> list[dict[str, Any]]:
@@ -157,9 +169,35 @@ def load_scenario(source: str | Path | dict | Scenario = DEFAULT_PRESET) -> Scen
     except (OSError, UnicodeDecodeError) as e:
         raise ScenarioError(f"{path}: cannot be read: {e}") from None
     try:
+        doc = _paths_from(doc, path.parent)
         return Scenario(_resolve(doc), name=path.stem, preset=_preset_of(doc))
     except ScenarioError as e:
         raise ScenarioError(f"{path}: {e}") from None
+
+
+def _paths_from(doc: dict[str, Any], base: Path) -> dict[str, Any]:
+    """The document with each relative file path it gives (``PATH_KEYS``) read from `base`, the
+    scenario file's directory, as the files a contact case names are; built-in profile names
+    stay names, "" stays "" (no file), absolute paths and ``~/...`` stay where they point.
+
+    The path is stored resolved (absolute) in the scenario, and so in its results files and
+    checkpoints: a results file's scenario runs again from any directory, wherever the results
+    file is moved, as long as the data files stay where they were when it ran (a data file
+    moved is named by the absolute path looked for). Only the values the file itself gives are
+    resolved: a preset's values are built-in names."""
+    out = dict(doc)
+    for sec, key in PATH_KEYS:
+        section = out.get(sec)
+        if not isinstance(section, dict):
+            continue
+        value = section.get(key)
+        if not isinstance(value, str) or not value or value.upper() in BUILTIN_PROFILES:
+            continue
+        p = Path(value).expanduser()
+        if not p.is_absolute():
+            p = (base / p).resolve()
+        out[sec] = {**section, key: str(p)}
+    return out
 
 
 def _preset_of(doc: dict[str, Any]) -> str | None:
