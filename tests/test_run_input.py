@@ -5,8 +5,11 @@ against the track, and what a run leaves in its output directory."""
 from __future__ import annotations
 
 import json
+import subprocess
+import sys
 
 import numpy as np
+import pytest
 from railcorr import _core
 from railcorr.scenario import BUILTIN_PROFILES, PATH_KEYS, load_scenario, schema
 
@@ -54,3 +57,83 @@ def test_the_built_in_profile_names_are_the_engines():
     for name in BUILTIN_PROFILES:
         kind = "rail" if name in ("UIC60", "CHN60") else "wheel"
         assert _core.geometry_profile(name, kind, np.zeros(0))["name"]
+
+
+def cli(*args, cwd):
+    return subprocess.run(
+        [sys.executable, "-m", "railcorr.cli", *args], capture_output=True, text=True, cwd=cwd
+    )
+
+
+def _refused(p, *words):
+    """One line on stderr naming `words`, exit status 2, no traceback, no progress bar."""
+    err = p.stderr.strip()
+    assert p.returncode == 2, p.stdout + p.stderr
+    assert "Traceback" not in p.stderr and "passage " not in p.stdout, p.stdout + p.stderr
+    assert len(err.splitlines()) == 1, err
+    for w in words:
+        assert w in err, (w, err)
+    return err
+
+
+@pytest.mark.parametrize(
+    ("body", "words"),
+    [
+        ("[numerics]\ntime_step = 2e-5\n", ["numerics.time_step = 2e-5 s", "time_step <="]),
+        ('[vehicle]\nwheel_profile = "nofile.prw"\n', ["vehicle.wheel_profile", "nofile.prw"]),
+        (
+            '[roughness]\nkind = "file"\nfile_high = "nofile.txt"\n',
+            ["roughness.file_high", "nofile.txt"],
+        ),
+    ],
+    ids=["time_step", "profile", "roughness"],
+)
+def test_values_the_engine_refuses_are_refused_before_the_run_writes_anything(
+    tmp_path, body, words
+):
+    f = _case(tmp_path, body)
+    err = _refused(cli("run", str(f), "-o", "out", cwd=tmp_path), *words)
+    # The hint to run without wear is for what only the wear engine refuses.
+    assert "--no-wear" not in err
+    assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize(
+    ("args", "words"),
+    [
+        (["--start", "-5"], ["--start = -5 m", "[1.2, 188.8) m"]),
+        (["--end", "500"], ["--end = 500 m", "(1.2, 188.8] m", "190 m"]),
+        (["--start", "nan"], ["--start = nan m", "[1.2, 188.8) m"]),
+        (["--start", "150", "--end", "140"], ["--end = 140 m", "beyond the start", "150 m"]),
+    ],
+    ids=["start-negative", "end-past-the-track", "start-nan", "end-before-start"],
+)
+def test_the_runs_start_and_end_are_checked_against_the_track(tmp_path, args, words):
+    _refused(cli("run", "--no-wear", *args, "-o", "out", cwd=tmp_path), *words)
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_start_the_speed_makes_impossible_names_the_speed(tmp_path):
+    f = _case(tmp_path, "[operation]\nspeed = 80.0\n")
+    p = cli("run", str(f), "--no-wear", "--start", "150", "-o", "out", cwd=tmp_path)
+    _refused(p, "quasi-static", "operation.speed = 80 m/s (288 km/h)", "balance speed", "km/h")
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_diverged_passage_names_the_speed_when_far_above_the_balance_speed():
+    from railcorr.passage import balance_speed, explain
+
+    sc = load_scenario("jin2006")
+    vb = balance_speed(sc)
+    assert 13.0 < vb < 15.0  # 0.1 m of cant on R 300 m: about 50 km/h
+    msg = "the passage diverged at t = 0.8 s (bogie at s = 65.7 m)"
+    fast = sc.replace(operation={"speed": 80.0})
+    out = explain(fast, msg)
+    assert out.startswith(msg) and "operation.speed = 80 m/s (288 km/h)" in out
+    assert "times the balance speed" in out and "80 km/h = 22.22 m/s" in out
+    assert "times the balance speed" not in explain(sc, msg)
+    assert explain(fast, out) == out
+    assert (
+        explain(fast, "numerics.time_step = 1 s: too large")
+        == "numerics.time_step = 1 s: too large"
+    )

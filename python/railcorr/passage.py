@@ -8,6 +8,7 @@ comparison with the paper: ``railcorr.summary``; the command: ``railcorr.command
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import numpy as np
@@ -64,28 +65,30 @@ def run(
     says why not otherwise (``wear=False``, a run that does not cross the zone, a stopped run).
     """
     sc = load_scenario(scenario)
-    tab = (
-        None if table is None else (float(table[0]), int(table[1]), float(table[2]), int(table[3]))
-    )
+    tab = _table(table)
     why = (
         "not asked for (wear=False, railcorr run --no-wear)"
         if not wear
         else (crosses_wear_zone(sc, start, end))
     )
     if why is None:
+        check_run(sc, start=start, end=end, shift_lead=shift_lead, table=tab, wear=True)
         ds = _run_with_wear(sc, start, end, shift_lead, tab, progress, progress_every)
         if int(ds.attrs["interrupted"]):
             why = "the run was stopped before its end"
     else:
-        r = _core.run_passage(
-            sc.to_json(),
-            start=start,
-            end=end,
-            shift_lead=shift_lead,
-            table=tab,
-            progress=progress,
-            progress_every=progress_every,
-        )
+        try:
+            r = _core.run_passage(
+                sc.to_json(),
+                start=start,
+                end=end,
+                shift_lead=shift_lead,
+                table=tab,
+                progress=progress,
+                progress_every=progress_every,
+            )
+        except RailcorrError as e:
+            raise RailcorrError(explain(sc, str(e))) from None
         ds = _dataset(r, sc)
     ds.attrs["wear"] = int(why is None)
     ds.attrs["wear_note"] = (
@@ -110,21 +113,159 @@ def crosses_wear_zone(
     )
 
 
+WEAR_HINT = (
+    " (the wear of the passage; a run of the dynamics only: wear=False, railcorr run --no-wear)"
+)
+"""Added to what the wear engine alone refuses: the dynamics without wear would run."""
+
+
+def _table(table) -> tuple[float, int, float, int] | None:
+    if table is None:
+        return None
+    return (float(table[0]), int(table[1]), float(table[2]), int(table[3]))
+
+
+def _wear_end(sc: Scenario, end: float | None) -> float:
+    """Where a single passage with wear stops: `end`, or the leading wheelset at the track's end
+    (the wear engine's own default stops a metre past the zone)."""
+    return track_length(sc) - sc["vehicle"]["half_wheelbase"] if end is None else float(end)
+
+
+def stretch(sc: Scenario) -> tuple[float, float]:
+    """The bogie distances (m) a run of `sc` may start and stop at: the trailing wheelset at or
+    after the track's start (0 m), the leading wheelset at or before its end (tangent +
+    transition + circular curve): half the wheelbase inside each end."""
+    lt = float(sc["vehicle"]["half_wheelbase"])
+    return lt, track_length(sc) - lt
+
+
+def check_stretch(
+    sc: Scenario, start: float | None, end: float | None, names=("--start", "--end")
+) -> None:
+    """Refuses, in one line naming the option (`names`), its value, unit and the allowed range,
+    a `start` or `end` (bogie distance, m; None: the default) that is not a finite distance on
+    the track (``stretch``) or an `end` not beyond the start."""
+    lo, hi = stretch(sc)
+    where = (
+        f"(the bogie; the trailing wheelset at or after the track's start at 0 m, the leading "
+        f"one at or before its end at {hi + lo:g} m)"
+    )
+    if start is not None:
+        s = float(start)
+        if not (math.isfinite(s) and lo <= s < hi):
+            raise RailcorrError(
+                f"{names[0]} = {s:g} m: must be a distance along the track in [{lo:g}, {hi:g}) m "
+                + where
+            )
+    if end is not None:
+        e = float(end)
+        s0 = lo if start is None else float(start)
+        if not (math.isfinite(e) and lo < e <= hi):
+            raise RailcorrError(
+                f"{names[1]} = {e:g} m: must be a distance along the track in ({lo:g}, {hi:g}] m "
+                + where
+            )
+        if e <= s0:
+            raise RailcorrError(
+                f"{names[1]} = {e:g} m: must be beyond the start, {names[0]} = {s0:g} m"
+                + ("" if start is not None else " (the default)")
+            )
+
+
+def balance_speed(sc: Scenario) -> float:
+    """The speed (m/s) at which the circular curve's cant balances the centripetal acceleration:
+    tan(phi) = v^2 / (g R), sin(phi) = superelevation / (2 b0), b0 half the distance between
+    the rolling circles (as the engine's vehicle)."""
+    c = sc["curve"]
+    base = 2.0 * float(sc["vehicle"]["half_rolling_circle_distance"])
+    phi = math.asin(min(1.0, float(c["superelevation"]) / base))
+    return math.sqrt(float(sc["operation"]["gravity"]) * float(c["radius"]) * math.tan(phi))
+
+
+def explain(sc: Scenario, message: str) -> str:
+    """An engine error with the speed named when it is one the speed can cause (the start's
+    quasi-static curving did not converge, the passage diverged), and said when the speed is
+    far above the curve's balance speed (a speed in km/h given as m/s reads 3.6 times too
+    high)."""
+    if "operation.speed" in message or not ("quasi-static" in message or "diverged" in message):
+        return message
+    v = float(sc["operation"]["speed"])
+    vb = balance_speed(sc)
+    c = sc["curve"]
+    note = (
+        f"; operation.speed = {v:g} m/s ({3.6 * v:.0f} km/h), the curve's balance speed "
+        f"{vb:.1f} m/s ({3.6 * vb:.0f} km/h; R = {c['radius']:g} m, cant {c['superelevation']:g} m)"
+    )
+    if v > 2.0 * vb:
+        note += (
+            f": {v / vb:.1f} times the balance speed; operation.speed is in m/s (a speed in "
+            f"km/h: divide by 3.6, {v:g} km/h = {v / 3.6:.2f} m/s)"
+        )
+    return message + note
+
+
+def check_run(
+    sc: Scenario,
+    *,
+    start: float | None = None,
+    end: float | None = None,
+    shift_lead: float | None = None,
+    table: tuple[float, int, float, int] | None = None,
+    wear: bool = True,
+    evolution: bool = False,
+) -> None:
+    """Checks, before anything is written, what the engine would otherwise refuse only once a
+    run has started: the engine's set-up of the passage (the profile and roughness files
+    exist and are readable, the contact table, the time step against its stability limit,
+    the output filter, the track window) and the quasi-static start at `start` (the dynamics
+    run up to their first step and stopped there: about 0.1 s, the contact table built then is
+    the run's own); with `wear`, the wear engine's set-up too (of a single passage, or of an
+    `evolution`). One-line RailcorrError; the hint to run without wear only on what the wear
+    engine alone refuses."""
+    tab = _table(table)
+    try:
+        _core.run_passage(
+            sc.to_json(),
+            start=start,
+            end=end,
+            shift_lead=shift_lead,
+            table=tab,
+            progress=lambda _f, _s: False,
+            progress_every=1,
+        )
+    except RailcorrError as e:
+        raise RailcorrError(explain(sc, str(e))) from None
+    if not wear:
+        return
+    from railcorr.evolution import Engine
+
+    try:
+        Engine.new(
+            sc,
+            start=start,
+            end=end if evolution else _wear_end(sc, end),
+            table=tab,
+            shift_lead=shift_lead,
+        )
+    except RailcorrError as e:
+        raise RailcorrError(f"{e}{WEAR_HINT}" if not evolution else str(e)) from None
+
+
 def _run_with_wear(sc, start, end, shift_lead, table, progress, progress_every) -> xr.Dataset:
     """The passage run by the wear engine over the whole run (its `end` given: the engine's own
     default stops a metre past the zone)."""
     from railcorr.evolution import Engine, add_wear_of_single_passage
 
-    lt = sc["vehicle"]["half_wheelbase"]
-    stop = track_length(sc) - lt if end is None else float(end)
     try:
-        eng = Engine.new(sc, start=start, end=stop, table=table, shift_lead=shift_lead)
+        eng = Engine.new(
+            sc, start=start, end=_wear_end(sc, end), table=table, shift_lead=shift_lead
+        )
+    except RailcorrError as e:
+        raise RailcorrError(f"{e}{WEAR_HINT}") from None
+    try:
         r = eng.run_passage(progress=progress, progress_every=progress_every)
     except RailcorrError as e:
-        raise RailcorrError(
-            f"{e} (the wear of the passage; a run of the dynamics only: wear=False, "
-            "railcorr run --no-wear)"
-        ) from None
+        raise RailcorrError(explain(sc, str(e))) from None
     ds = _dataset(r, sc)
     if not r["interrupted"]:
         add_wear_of_single_passage(ds, r)

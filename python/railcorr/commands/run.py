@@ -36,6 +36,7 @@ from railcorr.evolution import (
     gather,
     passage_file,
 )
+from railcorr.passage import check_run, check_stretch, crosses_wear_zone, explain
 from railcorr.results import open_results, write_netcdf
 from railcorr.scenario import Scenario, load_scenario
 from railcorr.summary import summary_of
@@ -134,10 +135,14 @@ def run_command(
         )
     sc = sc.replace(wear={"passages": n_pass})
     tab = None if options.get("table") is None else tuple(options["table"])
+    _check_before_writing(sc, n_pass, options, tab)
     # From here on a signal is recorded, never raised: the run stops where it is consistent.
     with StopOnSignals() as stop:
         go = _single if n_pass == 1 else _evolution
-        ds = go(sc, run_dir, ck, resume is not None, console, options, tab, stop)
+        try:
+            ds = go(sc, run_dir, ck, resume is not None, console, options, tab, stop)
+        except RailcorrError as e:
+            raise RailcorrError(explain(sc, str(e))) from None
         if stop.requested:
             _stopped(
                 console,
@@ -147,6 +152,20 @@ def run_command(
                 f"or draw them with `railcorr plot {run_dir / RESULTS}`",
             )
     return ds
+
+
+def _check_before_writing(sc: Scenario, n_pass: int, options: dict, table) -> None:
+    """Everything about the run that can be checked before its first step, checked before
+    anything is written (no directory, no checkpoint): the bogie's start and end on the track,
+    then the engine's set-up and quasi-static start (``railcorr.passage.check_run``: profile and
+    roughness files, the time step's stability limit, the output filter, the curving at the
+    start), and the wear engine's where the run computes wear."""
+    start, end = options.get("start"), options.get("end")
+    check_stretch(sc, start, end)
+    wear = bool(options.get("wear", True)) and (
+        n_pass > 1 or crosses_wear_zone(sc, start, end) is None
+    )
+    check_run(sc, start=start, end=end, table=table, wear=wear, evolution=n_pass > 1)
 
 
 def _bar(console, label: str):
