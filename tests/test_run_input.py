@@ -137,3 +137,69 @@ def test_a_diverged_passage_names_the_speed_when_far_above_the_balance_speed():
         explain(fast, "numerics.time_step = 1 s: too large")
         == "numerics.time_step = 1 s: too large"
     )
+
+
+def test_a_new_run_removes_the_files_of_the_run_before_and_keeps_the_users(tmp_path):
+    first = cli("run", "--no-wear", "--start", "98.7", "--end", "104.4", "-o", "o", cwd=tmp_path)
+    assert first.returncode == 0, first.stderr
+    out = tmp_path / "o"
+    assert (out / "accelerations.png").exists() and (out / "normal_load_spectrum.png").exists()
+    (out / "notes.txt").write_text("mine")
+    (out / "my.png").write_text("mine")
+    second = cli("run", "--no-wear", "--end", "3", "-o", "o", cwd=tmp_path)
+    assert second.returncode == 0, second.stderr
+    assert "not drawn, accelerations" in second.stdout
+    # The first run's figures the second does not draw are gone; the user's files stay.
+    assert not (out / "accelerations.png").exists()
+    assert not (out / "normal_load_spectrum.png").exists()
+    assert not (out / "wear_zone_normal_loads.png").exists()
+    assert (out / "notes.txt").read_text() == "mine" and (out / "my.png").read_text() == "mine"
+    assert (out / "normal_loads.png").exists() and (out / "report.html").exists()
+    # A receptance into the run's directory would replace its report: refused, nothing written.
+    before = sorted(p.name for p in out.iterdir())
+    refused = cli("receptance", "-o", "o", cwd=tmp_path)
+    err = _refused(refused, "-o o", "railcorr run", "report.html")
+    assert "another directory" in err
+    assert sorted(p.name for p in out.iterdir()) == before
+
+
+def test_a_run_into_a_receptances_directory_is_refused_before_it_runs(tmp_path):
+    f = _case(
+        tmp_path,
+        "[receptance]\nspans = 8\nmodes_vertical = 20\nmodes_lateral = 20\n"
+        "modes_torsion = 40\nmodes_natural = 20\nfrequency_step = 50.0\n",
+    )
+    rec = cli("receptance", str(f), "-o", "o", cwd=tmp_path)
+    assert rec.returncode == 0, rec.stderr
+    report = (tmp_path / "o" / "report.html").read_bytes()
+    err = _refused(cli("run", "--no-wear", "--end", "3", "-o", "o", cwd=tmp_path), "receptance")
+    assert "report.html" in err and "another directory" in err
+    assert (tmp_path / "o" / "report.html").read_bytes() == report
+    assert not (tmp_path / "o" / "results.nc").exists()
+
+
+def test_a_run_with_an_altered_passage_file_says_how_to_go_on(tmp_path):
+    from railcorr import checkpoint
+    from railcorr.errors import RailcorrError
+
+    run_dir = tmp_path / "o"
+    (run_dir / "passages").mkdir(parents=True)
+    done = run_dir / "passages" / "passage-0001.nc"
+    done.write_bytes(b"first")
+    sc = load_scenario("jin2006")
+    ck = checkpoint.Checkpoint(
+        scenario_json=sc.to_json(),
+        passages=3,
+        passages_done=1,
+        kind="evolution",
+        name="jin2006",
+        files=[("passages/passage-0001.nc", checkpoint.file_sha256(done))],
+    )
+    checkpoint.write(run_dir, ck)
+    done.write_bytes(b"altered")
+    with pytest.raises(RailcorrError) as e:
+        checkpoint.check_resumable(ck, run_dir, None, {})
+    assert "altered" in str(e.value) and f"remove {run_dir / 'checkpoint.bin'}" in str(e.value)
+    # A new run there is refused too, saying how to start again.
+    err = _refused(cli("run", "--passages", "3", "-o", "o", cwd=tmp_path), "unfinished run")
+    assert "--resume o" in err and "remove o/checkpoint.bin" in err

@@ -228,16 +228,21 @@ def check_resumable(ck: Checkpoint, run_dir: Path, scenario_json: str | None, op
                 f"{where}: the run there has {k} = {ck.options.get(k)!r}, not {v!r}; resume it "
                 "without that option; nothing was changed"
             )
+    # The run cannot continue past a passage whose file is gone or altered: say how to go on
+    # (the file back, or the run started again, which a new run does once the checkpoint is
+    # gone, replacing the files railcorr wrote there).
+    again = (
+        f"restore it, or start the run again: remove {where} and run again into "
+        f"{run_dir} (its files are then replaced), or run into another directory; nothing "
+        "was changed"
+    )
     for rel, sha in ck.files:
         p = Path(run_dir) / rel
         if not p.exists():
-            raise RailcorrError(
-                f"{p}: missing, the checkpoint counts it as done; nothing was changed"
-            )
+            raise RailcorrError(f"{p}: missing, the checkpoint counts it as done; {again}")
         if file_sha256(p) != sha:
             raise RailcorrError(
-                f"{p}: altered since the checkpoint was written (SHA-256 differs); nothing was "
-                "changed"
+                f"{p}: altered since the checkpoint was written (SHA-256 differs); {again}"
             )
 
 

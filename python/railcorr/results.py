@@ -122,3 +122,80 @@ def open_results(path: str | Path) -> xr.Dataset:
         return xr.open_dataset(path, engine="h5netcdf").load()
     except (OSError, ValueError) as e:
         raise RailcorrError(f"{path}: not a readable NetCDF file: {e}") from None
+
+
+MANIFEST = "railcorr-files.json"
+"""The list of the files railcorr's commands wrote in an output directory, by command."""
+
+COMMAND_OF_KIND = {"passage": "run", "evolution": "run", "receptance": "receptance"}
+"""The command that writes results of a kind into a directory of its own files."""
+
+
+def written_files(out: str | Path) -> dict[str, list[str]]:
+    """What each command wrote in `out` (names relative to it; a name ending in ``*`` is a
+    pattern), from its manifest (``MANIFEST``); empty when there is none or it is unreadable."""
+    import json
+
+    p = Path(out) / MANIFEST
+    try:
+        data = json.loads(p.read_text())
+    except (OSError, ValueError):
+        return {}
+    if not isinstance(data, dict):
+        return {}
+    return {str(k): [str(n) for n in v] for k, v in data.items() if isinstance(v, list)}
+
+
+def record_files(out: str | Path, command: str, names, replace: bool = False) -> None:
+    """Adds `names` (relative to `out`) to what `command` wrote there (``replace``: instead of
+    what it listed), written atomically."""
+    import json
+
+    from railcorr.checkpoint import atomic_write
+
+    data = written_files(out)
+    have = [] if replace else data.get(command, [])
+    data[command] = have + [str(n) for n in names if str(n) not in have]
+    atomic_write(Path(out) / MANIFEST, (json.dumps(data, indent=1) + "\n").encode("utf-8"))
+
+
+def check_shared(out: str | Path, command: str, names) -> None:
+    """Refuses, in one line before anything runs, to write in `out` a file (`names`) that
+    another railcorr command wrote there: e.g. ``report.html`` of ``railcorr receptance`` and
+    of ``railcorr run``; the two share a directory only when their files differ."""
+    out = Path(out)
+    for other, files in written_files(out).items():
+        if other == command:
+            continue
+        clash = [n for n in names if n in files and (out / n).exists()]
+        if clash:
+            theirs = ", ".join(f for f in files if "*" not in f and (out / f).exists())
+            raise RailcorrError(
+                f"-o {out}: holds the results of `railcorr {other}` ({theirs}), whose "
+                f"{clash[0]} this `railcorr {command}` would replace; write it into another "
+                f"directory (-o DIR), or remove those files first"
+            )
+
+
+def clear_previous(out: str | Path, command: str, also=()) -> list[Path]:
+    """Removes the files the previous `railcorr {command}` wrote in `out` (its manifest's list,
+    and `also`), so that a new run leaves no figure or file of the one before beside its own
+    results (a run without wear after a run with it, a single passage after an evolution).
+    Files railcorr did not write are never touched. Returns the removed paths."""
+    out = Path(out)
+    names = [*written_files(out).get(command, []), *also]
+    gone = []
+    for name in names:
+        if Path(name).is_absolute() or ".." in Path(name).parts:
+            continue
+        paths = sorted(out.glob(name)) if "*" in name else [out / name]
+        for p in paths:
+            if p.is_file():
+                try:
+                    p.unlink()
+                except OSError as e:
+                    raise RailcorrError(f"cannot remove {p} (of an earlier run): {e}") from None
+                gone.append(p)
+    if (out / MANIFEST).exists():
+        record_files(out, command, [], replace=True)
+    return gone

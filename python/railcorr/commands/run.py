@@ -37,7 +37,13 @@ from railcorr.evolution import (
     passage_file,
 )
 from railcorr.passage import check_run, check_stretch, crosses_wear_zone, explain
-from railcorr.results import open_results, write_netcdf
+from railcorr.results import (
+    check_shared,
+    clear_previous,
+    open_results,
+    record_files,
+    write_netcdf,
+)
 from railcorr.scenario import Scenario, load_scenario
 from railcorr.summary import summary_of
 
@@ -122,8 +128,10 @@ def run_command(
         if old is not None and old.kind == "evolution" and 0 < old.passages_done < old.passages:
             raise RailcorrError(
                 f"{run_dir}: holds an unfinished run ({old.passages_done} of {old.passages} "
-                f'passages of "{old.name}"); continue it with `{_resume_hint(run_dir)}`, or '
-                "write this run into another directory (-o)"
+                f'passages of "{old.name}"); continue it with `{_resume_hint(run_dir)}`, '
+                "write this run into another directory (-o), or start again there: remove "
+                f"{checkpoint.path_in(run_dir)} (the files railcorr wrote there are then "
+                "replaced)"
             )
         ck = Checkpoint(
             scenario_json=sc.to_json(),
@@ -135,7 +143,19 @@ def run_command(
         )
     sc = sc.replace(wear={"passages": n_pass})
     tab = None if options.get("table") is None else tuple(options["table"])
+    if resume is None:
+        check_shared(run_dir, "run", [RESULTS, "report.html"])
     _check_before_writing(sc, n_pass, options, tab)
+    if resume is None:
+        # A new run replaces the run before it in the directory: the files that run wrote
+        # (its manifest's list and its checkpoint's passage files) go, other files stay.
+        clear_previous(run_dir, "run", also=[f for f, _ in old.files] if old else [])
+        record_files(
+            run_dir,
+            "run",
+            [RESULTS, checkpoint.NAME, *(["passages/passage-*.nc"] if n_pass > 1 else [])],
+            replace=True,
+        )
     # From here on a signal is recorded, never raised: the run stops where it is consistent.
     with StopOnSignals() as stop:
         go = _single if n_pass == 1 else _evolution
@@ -196,6 +216,7 @@ def _finish(ds: xr.Dataset, run_dir: Path, console, head: str, stop: StopOnSigna
         return ds
     kind = ds.attrs["kind"]
     figs = plots.save(ds, run_dir, kind)
+    record_files(run_dir, "run", [p.name for p in figs.paths] + ["report.html"])
     if stop.requested:
         return ds
     report = write_report(ds, run_dir / "report.html", command_line(), figures=figs)
