@@ -155,27 +155,39 @@ def test_a_new_run_removes_the_files_of_the_run_before_and_keeps_the_users(tmp_p
     assert not (out / "wear_zone_normal_loads.png").exists()
     assert (out / "notes.txt").read_text() == "mine" and (out / "my.png").read_text() == "mine"
     assert (out / "normal_loads.png").exists() and (out / "report.html").exists()
-    # A receptance into the run's directory would replace its report: refused, nothing written.
-    before = sorted(p.name for p in out.iterdir())
-    refused = cli("receptance", "-o", "o", cwd=tmp_path)
-    err = _refused(refused, "-o o", "railcorr run", "report.html")
-    assert "another directory" in err
-    assert sorted(p.name for p in out.iterdir()) == before
+    # A receptance shares the directory: its report beside the run's, which stays.
+    report = (out / "report.html").read_bytes()
+    rec = cli("receptance", str(_small_receptance(tmp_path)), "-o", "o", cwd=tmp_path)
+    assert rec.returncode == 0, rec.stderr
+    assert "report: o/report-receptance.html" in rec.stdout
+    assert (out / "report.html").read_bytes() == report
+    assert (out / "receptance.nc").exists() and (out / "results.nc").exists()
 
 
-def test_a_run_into_a_receptances_directory_is_refused_before_it_runs(tmp_path):
-    f = _case(
+def _small_receptance(tmp_path):
+    return _case(
         tmp_path,
         "[receptance]\nspans = 8\nmodes_vertical = 20\nmodes_lateral = 20\n"
         "modes_torsion = 40\nmodes_natural = 20\nfrequency_step = 50.0\n",
+        name="receptance.toml",
     )
-    rec = cli("receptance", str(f), "-o", "o", cwd=tmp_path)
+
+
+def test_a_run_into_a_receptances_directory_keeps_its_report(tmp_path):
+    rec = cli("receptance", str(_small_receptance(tmp_path)), "-o", "o", cwd=tmp_path)
     assert rec.returncode == 0, rec.stderr
-    report = (tmp_path / "o" / "report.html").read_bytes()
-    err = _refused(cli("run", "--no-wear", "--end", "3", "-o", "o", cwd=tmp_path), "receptance")
-    assert "report.html" in err and "another directory" in err
-    assert (tmp_path / "o" / "report.html").read_bytes() == report
-    assert not (tmp_path / "o" / "results.nc").exists()
+    out = tmp_path / "o"
+    report = (out / "report.html").read_bytes()
+    run = cli("run", "--no-wear", "--end", "3", "-o", "o", cwd=tmp_path)
+    assert run.returncode == 0, run.stderr
+    assert "report: o/report-run.html" in run.stdout
+    assert (out / "report.html").read_bytes() == report and (out / "report-run.html").exists()
+    # Each command replaces only its own files: a second run, a second receptance.
+    assert cli("run", "--no-wear", "--end", "3", "-o", "o", cwd=tmp_path).returncode == 0
+    assert (out / "report.html").read_bytes() == report
+    rec = cli("receptance", str(_small_receptance(tmp_path)), "-o", "o", cwd=tmp_path)
+    assert rec.returncode == 0 and (out / "report-run.html").exists()
+    assert "report: o/report.html" in rec.stdout
 
 
 def test_a_run_with_an_altered_passage_file_says_how_to_go_on(tmp_path):

@@ -148,33 +148,28 @@ def written_files(out: str | Path) -> dict[str, list[str]]:
 
 def record_files(out: str | Path, command: str, names, replace: bool = False) -> None:
     """Adds `names` (relative to `out`) to what `command` wrote there (``replace``: instead of
-    what it listed), written atomically."""
+    what it listed), written atomically. The command that wrote a file last owns it: the names
+    leave the other commands' lists."""
     import json
 
     from railcorr.checkpoint import atomic_write
 
-    data = written_files(out)
+    names = [str(n) for n in names]
+    data = {k: [n for n in v if n not in names] for k, v in written_files(out).items()}
     have = [] if replace else data.get(command, [])
-    data[command] = have + [str(n) for n in names if str(n) not in have]
+    data[command] = have + [n for n in names if n not in have]
     atomic_write(Path(out) / MANIFEST, (json.dumps(data, indent=1) + "\n").encode("utf-8"))
 
 
-def check_shared(out: str | Path, command: str, names) -> None:
-    """Refuses, in one line before anything runs, to write in `out` a file (`names`) that
-    another railcorr command wrote there: e.g. ``report.html`` of ``railcorr receptance`` and
-    of ``railcorr run``; the two share a directory only when their files differ."""
+def report_name(out: str | Path, command: str) -> str:
+    """The name of `command`'s report in `out`: ``report.html``, or ``report-COMMAND.html`` when
+    ``report.html`` there is another railcorr command's (a receptance and a run share a
+    directory: neither replaces the other's report; each replaces only its own)."""
     out = Path(out)
     for other, files in written_files(out).items():
-        if other == command:
-            continue
-        clash = [n for n in names if n in files and (out / n).exists()]
-        if clash:
-            theirs = ", ".join(f for f in files if "*" not in f and (out / f).exists())
-            raise RailcorrError(
-                f"-o {out}: holds the results of `railcorr {other}` ({theirs}), whose "
-                f"{clash[0]} this `railcorr {command}` would replace; write it into another "
-                f"directory (-o DIR), or remove those files first"
-            )
+        if other != command and "report.html" in files and (out / "report.html").exists():
+            return f"report-{command}.html"
+    return "report.html"
 
 
 def clear_previous(out: str | Path, command: str, also=()) -> list[Path]:

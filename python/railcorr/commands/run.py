@@ -38,10 +38,10 @@ from railcorr.evolution import (
 )
 from railcorr.passage import check_run, check_stretch, crosses_wear_zone, explain
 from railcorr.results import (
-    check_shared,
     clear_previous,
     open_results,
     record_files,
+    report_name,
     write_netcdf,
 )
 from railcorr.scenario import Scenario, load_scenario
@@ -143,8 +143,6 @@ def run_command(
         )
     sc = sc.replace(wear={"passages": n_pass})
     tab = None if options.get("table") is None else tuple(options["table"])
-    if resume is None:
-        check_shared(run_dir, "run", [RESULTS, "report.html"])
     _check_before_writing(sc, n_pass, options, tab)
     if resume is None:
         # A new run replaces the run before it in the directory: the files that run wrote
@@ -216,10 +214,12 @@ def _finish(ds: xr.Dataset, run_dir: Path, console, head: str, stop: StopOnSigna
         return ds
     kind = ds.attrs["kind"]
     figs = plots.save(ds, run_dir, kind)
-    record_files(run_dir, "run", [p.name for p in figs.paths] + ["report.html"])
+    # Beside another command's report.html (a receptance's), the run's is report-run.html.
+    name = report_name(run_dir, "run")
+    record_files(run_dir, "run", [p.name for p in figs.paths] + [name])
     if stop.requested:
         return ds
-    report = write_report(ds, run_dir / "report.html", command_line(), figures=figs)
+    report = write_report(ds, run_dir / name, command_line(), figures=figs)
     console.print(head)
     for line in summary_of(ds, kind).text():
         console.print("  " + line)
