@@ -143,7 +143,8 @@ def run_command(
         )
     sc = sc.replace(wear={"passages": n_pass})
     tab = None if options.get("table") is None else tuple(options["table"])
-    _check_before_writing(sc, n_pass, options, tab)
+    if resume is None or ck.passages_done < n_pass:
+        _check_before_writing(sc, n_pass, options, tab)
     if resume is None:
         # A new run replaces the run before it in the directory: the files that run wrote
         # (its manifest's list and its checkpoint's passage files) go, other files stay.
