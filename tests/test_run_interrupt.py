@@ -88,7 +88,9 @@ def test_a_signal_stops_the_passage_keeps_it_and_resume_gives_the_same_numbers(
     out = tmp_path / "out"
     p = start("run", str(scen), "-o", str(out), *RANGE)
     wait_for(out / checkpoint.NAME, p)
-    time.sleep(1.0)
+    # The checkpoint is written once the run's set-up is checked and its contact table built:
+    # the passage then takes about a second; the signal comes in its first part.
+    time.sleep(0.2)
     p.send_signal(sig)
     stdout, stderr = p.communicate(timeout=60)
     assert p.returncode == code, (stdout, stderr)

@@ -143,20 +143,26 @@ def run_command(
         )
     sc = sc.replace(wear={"passages": n_pass})
     tab = None if options.get("table") is None else tuple(options["table"])
-    if resume is None or ck.passages_done < n_pass:
-        _check_before_writing(sc, n_pass, options, tab)
-    if resume is None:
-        # A new run replaces the run before it in the directory: the files that run wrote
-        # (its manifest's list and its checkpoint's passage files) go, other files stay.
-        clear_previous(run_dir, "run", also=[f for f, _ in old.files] if old else [])
-        record_files(
-            run_dir,
-            "run",
-            [RESULTS, checkpoint.NAME, *(["passages/passage-*.nc"] if n_pass > 1 else [])],
-            replace=True,
-        )
     # From here on a signal is recorded, never raised: the run stops where it is consistent.
     with StopOnSignals() as stop:
+        if resume is None or ck.passages_done < n_pass:
+            _check_before_writing(sc, n_pass, options, tab)
+        if stop.requested:
+            console.print(
+                f"[bold yellow]interrupted[/] by {stop.name} before the run started; nothing "
+                "was written"
+            )
+            raise typer.Exit(stop.exit_code)
+        if resume is None:
+            # A new run replaces the run before it in the directory: the files that run wrote
+            # (its manifest's list and its checkpoint's passage files) go, other files stay.
+            clear_previous(run_dir, "run", also=[f for f, _ in old.files] if old else [])
+            record_files(
+                run_dir,
+                "run",
+                [RESULTS, checkpoint.NAME, *(["passages/passage-*.nc"] if n_pass > 1 else [])],
+                replace=True,
+            )
         go = _single if n_pass == 1 else _evolution
         try:
             ds = go(sc, run_dir, ck, resume is not None, console, options, tab, stop)
