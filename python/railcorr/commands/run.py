@@ -36,7 +36,14 @@ from railcorr.evolution import (
     gather,
     passage_file,
 )
-from railcorr.results import open_results, write_netcdf
+from railcorr.passage import check_run, check_stretch, crosses_wear_zone, explain
+from railcorr.results import (
+    clear_previous,
+    open_results,
+    record_files,
+    report_name,
+    write_netcdf,
+)
 from railcorr.scenario import Scenario, load_scenario
 from railcorr.summary import summary_of
 
@@ -121,8 +128,10 @@ def run_command(
         if old is not None and old.kind == "evolution" and 0 < old.passages_done < old.passages:
             raise RailcorrError(
                 f"{run_dir}: holds an unfinished run ({old.passages_done} of {old.passages} "
-                f'passages of "{old.name}"); continue it with `{_resume_hint(run_dir)}`, or '
-                "write this run into another directory (-o)"
+                f'passages of "{old.name}"); continue it with `{_resume_hint(run_dir)}`, '
+                "write this run into another directory (-o), or start again there: remove "
+                f"{checkpoint.path_in(run_dir)} (the files railcorr wrote there are then "
+                "replaced)"
             )
         ck = Checkpoint(
             scenario_json=sc.to_json(),
@@ -136,8 +145,29 @@ def run_command(
     tab = None if options.get("table") is None else tuple(options["table"])
     # From here on a signal is recorded, never raised: the run stops where it is consistent.
     with StopOnSignals() as stop:
+        if resume is None or ck.passages_done < n_pass:
+            _check_before_writing(sc, n_pass, options, tab)
+        if stop.requested:
+            console.print(
+                f"[bold yellow]interrupted[/] by {stop.name} before the run started; nothing "
+                "was written"
+            )
+            raise typer.Exit(stop.exit_code)
+        if resume is None:
+            # A new run replaces the run before it in the directory: the files that run wrote
+            # (its manifest's list and its checkpoint's passage files) go, other files stay.
+            clear_previous(run_dir, "run", also=[f for f, _ in old.files] if old else [])
+            record_files(
+                run_dir,
+                "run",
+                [RESULTS, checkpoint.NAME, *(["passages/passage-*.nc"] if n_pass > 1 else [])],
+                replace=True,
+            )
         go = _single if n_pass == 1 else _evolution
-        ds = go(sc, run_dir, ck, resume is not None, console, options, tab, stop)
+        try:
+            ds = go(sc, run_dir, ck, resume is not None, console, options, tab, stop)
+        except RailcorrError as e:
+            raise RailcorrError(explain(sc, str(e))) from None
         if stop.requested:
             _stopped(
                 console,
@@ -147,6 +177,20 @@ def run_command(
                 f"or draw them with `railcorr plot {run_dir / RESULTS}`",
             )
     return ds
+
+
+def _check_before_writing(sc: Scenario, n_pass: int, options: dict, table) -> None:
+    """Everything about the run that can be checked before its first step, checked before
+    anything is written (no directory, no checkpoint): the bogie's start and end on the track,
+    then the engine's set-up and quasi-static start (``railcorr.passage.check_run``: profile and
+    roughness files, the time step's stability limit, the output filter, the curving at the
+    start), and the wear engine's where the run computes wear."""
+    start, end = options.get("start"), options.get("end")
+    check_stretch(sc, start, end)
+    wear = bool(options.get("wear", True)) and (
+        n_pass > 1 or crosses_wear_zone(sc, start, end) is None
+    )
+    check_run(sc, start=start, end=end, table=table, wear=wear, evolution=n_pass > 1)
 
 
 def _bar(console, label: str):
@@ -177,9 +221,12 @@ def _finish(ds: xr.Dataset, run_dir: Path, console, head: str, stop: StopOnSigna
         return ds
     kind = ds.attrs["kind"]
     figs = plots.save(ds, run_dir, kind)
+    # Beside another command's report.html (a receptance's), the run's is report-run.html.
+    name = report_name(run_dir, "run")
+    record_files(run_dir, "run", [p.name for p in figs.paths] + [name])
     if stop.requested:
         return ds
-    report = write_report(ds, run_dir / "report.html", command_line(), figures=figs)
+    report = write_report(ds, run_dir / name, command_line(), figures=figs)
     console.print(head)
     for line in summary_of(ds, kind).text():
         console.print("  " + line)
