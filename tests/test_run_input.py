@@ -215,3 +215,25 @@ def test_a_run_with_an_altered_passage_file_says_how_to_go_on(tmp_path):
     # A new run there is refused too, saying how to start again.
     err = _refused(cli("run", "--passages", "3", "-o", "o", cwd=tmp_path), "unfinished run")
     assert "--resume o" in err and "remove o/checkpoint.bin" in err
+
+
+def test_growth_start_and_end_are_range_checked_before_any_run(tmp_path):
+    import subprocess
+    import sys
+
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "railcorr.cli",
+            "growth",
+            "--start",
+            "-5",
+            "-o",
+            str(tmp_path / "g"),
+        ],
+        capture_output=True,
+        text=True,
+    )
+    assert r.returncode == 2 and "--start = -5 m: must be a distance along the track" in r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1 and not (tmp_path / "g").exists()

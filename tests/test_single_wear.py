@@ -157,7 +157,7 @@ def test_the_command_writes_the_wear_and_no_wear_opts_out(scen, command_run, tmp
         assert (out / f"{name}.png").stat().st_size > 10_000
     # A complete run's resume with another wear option is refused in one line, nothing changed.
     r = cli("run", "--resume", str(out), "--no-wear")
-    assert r.returncode == 2 and "wear = True, not False" in r.stderr, r.stderr
+    assert r.returncode == 2 and "was made with wear, not --no-wear" in r.stderr, r.stderr
     r = cli("run", str(scen), "-o", str(tmp_path / "n"), *ARGS, "--no-wear")
     assert r.returncode == 0, r.stderr
     assert "no wear computed: not asked for" in r.stdout

@@ -39,6 +39,20 @@ NAME = "checkpoint.bin"
 """The checkpoint's file name in a run directory."""
 
 
+def _as_option(key: str, value) -> str:
+    """A run option as the command line has it: "--start 98.7 m", "--no-wear", "with wear",
+    "without --end"."""
+    if key == "wear":
+        return "with wear" if value else "--no-wear"
+    if value is None:
+        return f"without --{key.replace('_', '-')}"
+    if isinstance(value, float):
+        return f"--{key.replace('_', '-')} {value:g}" + (" m" if key in ("start", "end") else "")
+    if isinstance(value, list | tuple):
+        return f"--{key.replace('_', '-')} " + ",".join(f"{x:g}" for x in value)
+    return f"--{key.replace('_', '-')} {value}"
+
+
 def fingerprint(scenario_json: str) -> str:
     """SHA-256 (hex) of the scenario's canonical JSON (keys sorted) without ``wear.passages``
     (how many passages to run is the checkpoint's own count: a finished run can be continued
@@ -225,8 +239,8 @@ def check_resumable(ck: Checkpoint, run_dir: Path, scenario_json: str | None, op
     for k, v in options.items():
         if v is not None and ck.options.get(k) != v:
             raise RailcorrError(
-                f"{where}: the run there has {k} = {ck.options.get(k)!r}, not {v!r}; resume it "
-                "without that option; nothing was changed"
+                f"{where}: the run there was made {_as_option(k, ck.options.get(k))}, not "
+                f"{_as_option(k, v)}; resume it without that option; nothing was changed"
             )
     # The run cannot continue past a passage whose file is gone or altered: say how to go on
     # (the file back, or the run started again, which a new run does once the checkpoint is

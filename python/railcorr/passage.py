@@ -1,6 +1,6 @@
 """One passage of the half car over the curve: the coupled vehicle-track dynamics (paper
 Sections 2.1 and 3.1), run by the engine (``railcorr._core.run_passage``), returned as an
-``xarray.Dataset`` with the time histories of DESIGN.md section 3, and what is read off them:
+``xarray.Dataset`` with the recorded time histories (``outputs()``), and what is read off them:
 the peak-to-trough accelerations of the paper's Table 3, the linear spectrum of the normal load,
 the steady curving and the creep-force saturation in the circle. (The summary and its
 comparison with the paper: ``railcorr.summary``; the command: ``railcorr.commands.run``.)

@@ -31,6 +31,11 @@ def growth_command(
     end: float | None = None,
     workers: int | None = None,
 ) -> xr.Dataset:
+    from railcorr.passage import check_stretch
+    from railcorr.scenario import load_scenario
+
+    sc = load_scenario(scenario)
+    check_stretch(sc, start, end)  # before any run: one line naming the option and the range
     kw = {} if bands is None else {"bands": bands}
     with Progress(
         TextColumn("{task.description}"),
@@ -48,7 +53,7 @@ def growth_command(
             bar.update(tasks[label], description=f"{label}, passage {passage}", completed=fraction)
 
         ds = growth(
-            scenario,
+            sc,
             seeds=seeds,
             passages=passages,
             method=method,

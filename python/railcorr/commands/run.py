@@ -52,6 +52,11 @@ PROGRESS_EVERY = WEAR_PROGRESS_EVERY
 the wear engine's own interval, which a passage without wear takes too."""
 
 
+def _done(k: int, n: int) -> str:
+    """The passages done of `n`, in words: "passage 1 of 3", "passages 1–2 of 3"."""
+    return f"passage 1 of {n}" if k == 1 else f"passages 1–{k} of {n}"
+
+
 def _resume_hint(out: Path) -> str:
     return f"railcorr run --resume {out}"
 
@@ -329,7 +334,7 @@ def _evolution(sc, run_dir, ck, resuming, console, options, table, stop) -> xr.D
     if resuming:
         if ck.passages_done:
             console.print(
-                f"resuming {run_dir}: passages 1–{ck.passages_done} of {n} done (checkpoint "
+                f"resuming {run_dir}: {_done(ck.passages_done, n)} done (checkpoint "
                 f"after passage {ck.passages_done}); continuing with passage "
                 f"{ck.passages_done + 1}"
                 if ck.passages_done < n
@@ -375,7 +380,7 @@ def _evolution(sc, run_dir, ck, resuming, console, options, table, stop) -> xr.D
         if not complete:
             k_now = ck.passages_done + 1
             held = (
-                f"wrote passages 1–{ck.passages_done} of {n} to {path} (attribute "
+                f"wrote {_done(ck.passages_done, n)} to {path} (attribute "
                 "interrupted = 1; no figures, no report)"
                 if ds is not None
                 else f"no passage of {n} was complete: {path} not written"
