@@ -391,6 +391,16 @@ pub struct CoupledSystem {
     centred: (f64, f64),
 }
 
+/// A contact patch and where it is: wheelset (0 leading), side (0 left, 1 right), zone (0
+/// tread, 1 flange), and the wheelset's distance along the track `s_w` (m).
+#[derive(Clone, Copy, Debug)]
+struct PatchAt {
+    wheelset: usize,
+    side: usize,
+    zone: usize,
+    s_w: f64,
+}
+
 /// Which rail a wheel runs on: wheel j = 2 i + side; side 0 left (rail 0), 1 right (rail 1).
 #[inline]
 fn sigma(side: usize) -> f64 {
@@ -495,22 +505,24 @@ impl CoupledSystem {
         p.point.track_z + if c > 1e-9 { p.point.gap / c } else { 0.0 }
     }
 
-    /// One patch: the second look-up at its own rail point, Eq. 19, creepages, tangential
-    /// forces, Eq. 20 (module doc, steps 3–6).
-    #[allow(clippy::too_many_arguments)]
+    /// One patch (`at`: wheelset, side, zone, the wheelset's distance): the second look-up at its
+    /// own rail point, Eq. 19, creepages, tangential forces, Eq. 20 (module doc, steps 3–6).
     #[inline]
     fn patch_forces(
         &self,
         surface: &Excitation,
-        i: usize,
-        side: usize,
-        zone: usize,
+        at: PatchAt,
         first: &TablePoint,
         st: &CoupledState,
         rails: &RailMotion,
         kin: &WheelsetKinematics,
-        s_w: f64,
     ) -> PatchForces {
+        let PatchAt {
+            wheelset: i,
+            side,
+            zone,
+            s_w,
+        } = at;
         let b = Vehicle::WHEELSET[i];
         let (zw, yw, phw, psw) = (st.xv[b], st.xv[b + 1], st.xv[b + 2], st.xv[b + 3]);
         let rail = side;
@@ -708,8 +720,13 @@ impl CoupledSystem {
                 let mut best = -1.0;
                 for zone in 0..2 {
                     let first = self.table.lookup_point(y_first, psi_first, side, zone);
-                    let pf =
-                        self.patch_forces(surface, i, side, zone, &first, st, &rails, &kin, s_w);
+                    let at = PatchAt {
+                        wheelset: i,
+                        side,
+                        zone,
+                        s_w,
+                    };
+                    let pf = self.patch_forces(surface, at, &first, st, &rails, &kin);
                     let n = pf.report.normal_load;
                     if n > 0.0 {
                         work.loads[work.n_loads] = RailLoad::at_point(

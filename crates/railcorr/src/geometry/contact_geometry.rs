@@ -271,20 +271,35 @@ pub struct WheelsetGeometry {
     split_index: usize,
 }
 
+/// Where the profiles sit: the track's gauge and rail inclination, the wheelset's back-to-back
+/// distance and nominal rolling radius.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WheelsetLayout {
+    /// Track gauge, m (`curve.gauge`).
+    pub gauge: f64,
+    /// Rail inclination, a slope (`curve.rail_inclination`: 1/40).
+    pub rail_inclination: f64,
+    /// Back-to-back distance of the wheels, m (`vehicle.back_to_back`).
+    pub back_to_back: f64,
+    /// Nominal rolling radius, m (`vehicle.nominal_rolling_radius`).
+    pub nominal_rolling_radius: f64,
+}
+
 impl WheelsetGeometry {
-    /// Places the profiles. `gauge`, `back_to_back`, `nominal_rolling_radius` in m,
-    /// `rail_inclination` a slope; `shear_modulus` (Pa) and `poisson` for the Hertz data.
-    #[allow(clippy::too_many_arguments)]
+    /// Places the profiles by `layout`; `shear_modulus` (Pa) and `poisson` for the Hertz data.
     pub fn new(
         wheel: &Profile,
         rail: &Profile,
-        gauge: f64,
-        rail_inclination: f64,
-        back_to_back: f64,
-        nominal_rolling_radius: f64,
+        layout: WheelsetLayout,
         shear_modulus: f64,
         poisson: f64,
     ) -> Result<Self, GeometryError> {
+        let WheelsetLayout {
+            gauge,
+            rail_inclination,
+            back_to_back,
+            nominal_rolling_radius,
+        } = layout;
         if wheel.kind != ProfileKind::Wheel || rail.kind != ProfileKind::Rail {
             return Err(gerr(
                 "contact geometry: the wheel profile must be a wheel and the rail profile a rail"
@@ -403,16 +418,13 @@ impl WheelsetGeometry {
             .map_err(|e| gerr(format!("vehicle.wheel_profile: {}", e.message)))?;
         let r = Profile::load(&sc.rail.rail_profile, ProfileKind::Rail)
             .map_err(|e| gerr(format!("rail.rail_profile: {}", e.message)))?;
-        Self::new(
-            &w,
-            &r,
-            sc.curve.gauge,
-            sc.curve.rail_inclination,
-            sc.vehicle.back_to_back,
-            sc.vehicle.nominal_rolling_radius,
-            sc.contact.shear_modulus,
-            sc.contact.poisson,
-        )
+        let layout = WheelsetLayout {
+            gauge: sc.curve.gauge,
+            rail_inclination: sc.curve.rail_inclination,
+            back_to_back: sc.vehicle.back_to_back,
+            nominal_rolling_radius: sc.vehicle.nominal_rolling_radius,
+        };
+        Self::new(&w, &r, layout, sc.contact.shear_modulus, sc.contact.poisson)
     }
 
     /// The wheel profile.
@@ -1202,13 +1214,23 @@ impl ContactTable {
 
 #[cfg(test)]
 mod tests {
+    /// The benchmark's layout with gauge `gauge` (m): 1:40, back-to-back 1.360 m, r0 0.460 m.
+    fn layout(gauge: f64) -> WheelsetLayout {
+        WheelsetLayout {
+            gauge,
+            rail_inclination: 1.0 / 40.0,
+            back_to_back: 1.360,
+            nominal_rolling_radius: 0.460,
+        }
+    }
+
     use super::*;
 
     fn bench_geometry() -> WheelsetGeometry {
         // Manchester benchmark: S1002 / UIC60 1:40, gauge 1435 mm, back-to-back 1360 mm, r0 460 mm.
         let w = Profile::builtin("S1002").unwrap();
         let r = Profile::builtin("UIC60").unwrap();
-        WheelsetGeometry::new(&w, &r, 1.435, 1.0 / 40.0, 1.360, 0.460, 8.2e10, 0.28).unwrap()
+        WheelsetGeometry::new(&w, &r, layout(1.435), 8.2e10, 0.28).unwrap()
     }
 
     #[test]
@@ -1267,8 +1289,7 @@ mod tests {
         // another gauge: another placement, another table
         let w = Profile::builtin("S1002").unwrap();
         let r = Profile::builtin("UIC60").unwrap();
-        let g2 =
-            WheelsetGeometry::new(&w, &r, 1.437, 1.0 / 40.0, 1.360, 0.460, 8.2e10, 0.28).unwrap();
+        let g2 = WheelsetGeometry::new(&w, &r, layout(1.437), 8.2e10, 0.28).unwrap();
         let t2 = ContactTable::shared(&g2, &o).unwrap();
         assert_eq!(
             t2,
