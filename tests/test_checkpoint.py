@@ -93,7 +93,7 @@ def test_resume_is_refused_for_another_scenario_version_option_or_altered_files(
     msg = refused(ck, tmp_path, other.to_json(), {})
     assert "another scenario" in msg and "corrugation.depth, operation.speed" in msg
     assert "railcorr" in refused(_ck(version="0.0.1", files=ck.files), tmp_path, None, {})
-    assert "end = 12.5, not 20.0" in refused(ck, tmp_path, None, {"end": 20.0})
+    assert "was made --end 12.5 m, not --end 20 m" in refused(ck, tmp_path, None, {"end": 20.0})
     f.write_bytes(b"passage one, altered")
     assert "altered" in refused(ck, tmp_path, None, {})
     f.unlink()

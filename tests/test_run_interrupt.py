@@ -144,7 +144,7 @@ def test_resume_of_another_scenario_version_or_a_corrupt_checkpoint_is_refused(
 
     assert "another scenario" in refused("jin2006", "--resume", str(out))
     assert "curve.tangent_length" in refused("jin2006", "--resume", str(out))
-    assert "end = 5.0, not 4.0" in refused("--resume", str(out), "--end", "4.0")
+    assert "was made --end 5 m, not --end 4 m" in refused("--resume", str(out), "--end", "4.0")
     assert "no run to resume" in refused("--resume", str(tmp_path))
     assert "single passage and an evolution" in refused("--resume", str(out), "--passages", "3")
     # another program version

@@ -183,7 +183,9 @@ def test_ctrl_c_inside_the_passage_then_resume_gives_the_uninterrupted_run(
         assert p.poll() is None, p.communicate()
         assert time.time() - t0 < 300
         time.sleep(0.05)
-    time.sleep(1.0)
+    # the checkpoint is written once the run's set-up is checked and its contact table built:
+    # the passage then takes about a second; the signal comes in its first part
+    time.sleep(0.2)
     p.send_signal(signal.SIGINT)
     stdout, stderr = p.communicate(timeout=300)
     assert p.returncode == 130, (stdout, stderr)

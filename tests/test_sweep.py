@@ -165,7 +165,7 @@ def test_a_killed_sweep_run_again_gives_the_same_dataset(tmp_path, one_by_one, o
     assert not (out / "sweep.nc").exists()
     r = cli("sweep", str(path), "-o", str(out), "--workers", "1")
     assert r.returncode == 0, r.stderr
-    assert f"{len(done)} point(s) already done" in r.stdout
+    assert f"{len(done)} points were already done" in r.stdout
     for p, mtime in done.items():
         assert p.stat().st_mtime_ns == mtime, f"{p} was run again"
     assert not list(out.glob("points/*/*.part"))
