@@ -55,8 +55,23 @@ def test_table3_values_outside_half_to_twice_the_papers_are_flagged(passage, mon
     assert want  # the short zone in the transition is far from the paper's values
     flag = [w for w in s.warnings if w.startswith("Table 3:")]
     assert len(flag) == 1
-    assert f"{len(want)} value(s) outside 0.5-2 times the paper's" in flag[0]
+    assert f"{len(want)} values outside 0.5-2 times the paper's" in flag[0]
     assert ", ".join(want) in flag[0] and "docs/validation.md" in flag[0]
+
+
+def test_the_likely_misprint_of_table3_is_named_beside_the_02_micron_case(passage, monkeypatch):
+    # Table 3's Bal-R at 0.002 mm (0.229 g) is ten times what every other column's growth with
+    # the depth gives (0.0229 g): the summary of that case says so
+    per_mm = {d: [v / (d * 1e3) for v in paper.TABLE3[d]["vertical"][7:]] for d in paper.TABLE3}
+    likely, _ = paper.TABLE3_MISPRINTS[(0.002e-3, "vertical", "Bal-R")]
+    assert per_mm[0.002e-3][1] > 8 * per_mm[0.01e-3][1]  # the printed value, 10 x off
+    assert 0.9 < likely / (0.002 * per_mm[0.01e-3][1]) < 1.15  # the likely one, in line
+    monkeypatch.setattr(paper, "table3_depth", lambda sc: 0.002e-3)
+    text = passage_summary(passage).text()
+    line = _line(text, "Table 3, vertical Bal-R:")
+    assert "likely a misprint of 0.0229 g" in line and line.endswith("read against 0.0229 g")
+    monkeypatch.setattr(paper, "table3_depth", lambda sc: 0.01e-3)
+    assert not [x for x in passage_summary(passage).text() if x.startswith("Table 3, vertical")]
 
 
 def test_a_leading_to_trailing_ratio_far_from_the_papers_is_flagged(passage, monkeypatch):

@@ -30,6 +30,18 @@ TABLE3 = {
 """Table 3: peak-to-trough accelerations (g) in the wear zone per corrugation depth (m, peak to
 trough), rows vertical (9 columns) and lateral (7: no ballast)."""
 
+TABLE3_MISPRINTS = {
+    (0.002e-3, "vertical", "Bal-R"): (
+        0.0229,
+        "the paper's 0.229 g at 0.002 mm is likely a misprint of 0.0229 g: every other column "
+        "grows about in proportion to the depth (Bal-R 0.115 g at 0.01 mm, 0.504 g at 0.05 mm: "
+        "11.5 and 10.1 g/mm; Bal-L 12.5, 12.0, 12.5 g/mm), and 0.229 g would be 115 g/mm, ten "
+        "times more, while Bal-L beside it reads 0.0249 g",
+    ),
+}
+"""Values of Table 3 that read as misprints: (depth, row, column) -> (the likely value, why).
+The table above keeps the printed value; the summary flags the comparison."""
+
 TABLE3_COLUMNS = ("W-l", "W-t", "R-1", "R-2", "R-3", "R-4", "Slp", "Bal-L", "Bal-R")
 """Leading / trailing wheelset centre, the rail at the contact points of wheels 1-4, the sleeper
 closest to the leading wheelset, the left / right ballast bodies under it."""
@@ -156,6 +168,7 @@ __all__ = [
     "STICK_SHARE_TEXT",
     "TABLE3",
     "TABLE3_COLUMNS",
+    "TABLE3_MISPRINTS",
     "curving_case",
     "evolution_case",
     "table3_depth",

@@ -180,10 +180,15 @@ def passage_summary(ds: xr.Dataset) -> Summary:
             )
         out.tables.append(t)
         flagged = _flags(t)
+        for (d, r, c), (likely, why) in paper.TABLE3_MISPRINTS.items():
+            if depth == d:
+                lines.append(f"Table 3, {r} {c}: {why}; read against {likely:g} g")
         if flagged:
             out.warnings.append(
-                f"Table 3: {len(flagged)} value(s) outside {BAND[0]:g}-{BAND[1]:g} times the "
-                "paper's (this run / paper): " + ", ".join(flagged) + "; docs/validation.md "
+                f"Table 3: {_count(len(flagged), 'value')} outside {BAND[0]:g}-{BAND[1]:g} "
+                "times the paper's (this run / paper): "
+                + ", ".join(flagged)
+                + "; docs/validation.md "
                 '("Passage", "The disagreements with the paper, by experiment") says why'
             )
         if not in_zone[1]:
