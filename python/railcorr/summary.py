@@ -23,6 +23,7 @@ from railcorr.passage import (
     wear_zone_mask,
 )
 from railcorr.scenario import track_zones
+from railcorr.words import count
 
 SATURATED = 0.99
 """|F_t| / (f N) at and above which a wheel is said to be in full slip (Coulomb limit)."""
@@ -78,11 +79,6 @@ class Summary:
                 )
         out.extend(f"warning: {w}" for w in self.warnings)
         return out
-
-
-def _count(n: int, noun: str) -> str:
-    """`n` and the noun in the number it takes: "1 wheel", "2 wheels"."""
-    return f"{n} {noun}" if n == 1 else f"{n} {noun}s"
 
 
 def _mm1(x: float) -> float:
@@ -151,7 +147,7 @@ def passage_summary(ds: xr.Dataset) -> Summary:
         if full:
             out.warnings.append(
                 "creep forces saturated (full slip, |F_t| >= "
-                f"{SATURATED:g} f N) in the circle at {_count(len(full), 'wheel')} "
+                f"{SATURATED:g} f N) in the circle at {count(len(full), 'wheel')} "
                 + ", ".join(str(w) for w in full)
                 + ": the tangential forces there are friction-limited, not creep-driven"
             )
@@ -185,7 +181,7 @@ def passage_summary(ds: xr.Dataset) -> Summary:
                 lines.append(f"Table 3, {r} {c}: {why}; read against {likely:g} g")
         if flagged:
             out.warnings.append(
-                f"Table 3: {_count(len(flagged), 'value')} outside {BAND[0]:g}-{BAND[1]:g} "
+                f"Table 3: {count(len(flagged), 'value')} outside {BAND[0]:g}-{BAND[1]:g} "
                 "times the paper's (this run / paper): "
                 + ", ".join(flagged)
                 + "; docs/validation.md "
@@ -209,7 +205,7 @@ def passage_summary(ds: xr.Dataset) -> Summary:
             f"normal load in the wear zone {settle_why}, min to max (kN): "
             + "; ".join(loads)
             + (
-                f" ({_count(len(unsettled), 'wheel')} {', '.join(map(str, unsettled))} "
+                f" ({count(len(unsettled), 'wheel')} {', '.join(map(str, unsettled))} "
                 f"{'leaves' if len(unsettled) == 1 else 'leave'} the zone within the first "
                 f"{settle_m:.3g} m: their start transient included)"
                 if unsettled
@@ -387,7 +383,7 @@ def sweep_summary(ds: xr.Dataset) -> Summary:
     out.lines.append(
         f"sweep of kind {ds.attrs.get('sweep_kind', '?')} over {ds.attrs.get('swept_keys', '')}"
         f" ({' x '.join(str(ds.sizes[d]) for d in dims)} = "
-        f"{_count(int(ds.attrs.get('points', 0)), 'point')})"
+        f"{count(int(ds.attrs.get('points', 0)), 'point')})"
     )
     for d in dims:
         for c, da in ds.coords.items():
@@ -539,12 +535,12 @@ def _no_evolution(ds: xr.Dataset, sc: dict) -> str | None:
         return None
     n = ds.sizes["passage"] * per
     return (
-        f"no visible evolution: {'the' if n > 1 else 'its'} {_count(n, 'passage')} wore at most "
+        f"no visible evolution: {'the' if n > 1 else 'its'} {count(n, 'passage')} wore at most "
         f"{a * 1e9:.3g} nm of undulatory "
         f"depth (wheel {int(acc['wheel'][worst])}), {a / d0:.2g} of the initial irregularity's "
         f"{d0 * 1e6:.3g} µm peak to trough, so every passage runs on the first one's surface "
         f"and its loads and wave are the first one's: with wear.coefficient = "
-        f"{sc['wear']['coefficient']:g} kg/(N m) and {_count(per, 'real passage')} per "
+        f"{sc['wear']['coefficient']:g} kg/(N m) and {count(per, 'real passage')} per "
         "simulated one, "
         'a passage wears nanometres at most; docs/validation.md "Evolution over passages" runs '
         "the scaled study studies/evolution_scaled.toml (wear.passages_per_step), whose surface "
@@ -674,7 +670,7 @@ def growth_summary(ds: xr.Dataset) -> Summary:
     seeds = ds.sizes["seed"]
     out.lines.append(
         f"growth-rate spectrum from {seeds} run{'s' if seeds > 1 else ''} (roughness.seed "
-        f"{ds.attrs.get('seeds', '')}) of {_count(ds.sizes['passage'], 'passage')}"
+        f"{ds.attrs.get('seeds', '')}) of {count(ds.sizes['passage'], 'passage')}"
         + {
             "antisymmetric": ", each on +R and -R: wear (W(+R) - W(-R)) / 2",
             "reference": ", the smooth-rail reference's wear taken off",

@@ -136,18 +136,7 @@ impl Evolution {
         d.set_item("wear_y", g.ys().into_pyarray(py))?;
         d.set_item("zone_step_x", pw.zone.step_x.clone().into_pyarray(py))?;
         for (o, v) in self.engine.wear_outputs(&pw) {
-            let shape: Vec<usize> = o
-                .dims
-                .names()
-                .iter()
-                .map(|&n| match n {
-                    "wheel" => 4,
-                    "rail" | "patch" => 2,
-                    "x" => nx,
-                    "y" => ny,
-                    _ => pw.zone.nk,
-                })
-                .collect();
+            let shape = o.dims.shape(nx, ny, pw.zone.nk);
             d.set_item(o.name, v.into_pyarray(py).reshape(shape)?)?;
         }
         d.set_item("wear_seconds", pw.wear_seconds)?;

@@ -4,7 +4,6 @@
 use numpy::{IntoPyArray, PyArrayMethods, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use railcorr::creep::she::ShenHedrickElkins;
 use railcorr::creep::{table as creep_table, CreepForceLaw, CreepModel, CreepPatch};
 use railcorr::geometry::contact_geometry::{
     ContactPoint, ContactTable, WheelsetContact, WheelsetGeometry,
@@ -295,17 +294,20 @@ fn creep_forces_she(
     poisson: f64,
     friction: f64,
 ) -> PyResult<(f64, f64, f64, f64)> {
-    let p = CreepPatch::checked(
-        [xi, eta, phi],
+    let she = PyCreepModel {
+        inner: CreepModel::ShenHedrickElkins,
+    };
+    she.forces(
+        xi,
+        eta,
+        phi,
         normal_load,
-        [a, b],
+        a,
+        b,
         shear_modulus,
         poisson,
         friction,
     )
-    .map_err(crate::engine_err)?;
-    let f = ShenHedrickElkins.forces(&p);
-    Ok((f.fx, f.fy, f.mz, f.saturation))
 }
 
 /// A tangential-force model of the dynamics (`contact.creep_model`), built once: "kalker-table"

@@ -15,6 +15,7 @@ from railcorr import plots
 from railcorr.contact import load_case, solve
 from railcorr.errors import NotConverged
 from railcorr.results import stamp, write_netcdf
+from railcorr.words import count
 
 
 def contact_command(case: Path, out: Path, console) -> xr.Dataset:
@@ -88,25 +89,20 @@ def contact_command(case: Path, out: Path, console) -> xr.Dataset:
     # the status of every step: an earlier step that did not converge taints the last one
     status = "converged" if not failed else "[bold red]NOT converged[/]"
     console.print(
-        f"  {status}: {_count(res.iterations_normal, 'normal iteration')} (residual "
-        f"{res.residual_normal:.1e}), {_count(res.iterations_tangential, 'tangential sweep')} "
+        f"  {status}: {count(res.iterations_normal, 'normal iteration')} (residual "
+        f"{res.residual_normal:.1e}), {count(res.iterations_tangential, 'tangential sweep')} "
         f"(residual {res.residual_tangential:.1e})"
         + (
-            f", {_count(res.iterations_coupling, 'normal/tangential outer iteration')} (K = "
+            f", {count(res.iterations_coupling, 'normal/tangential outer iteration')} (K = "
             f"{res.inputs.get('coupling', 0.0):.4g})"
             if res.inputs.get("coupling")
             else ""
         )
     )
-    console.print(f"  wrote {nc} and {_count(len(figs.paths), 'figure')} in {out}")
+    console.print(f"  wrote {nc} and {count(len(figs.paths), 'figure')} in {out}")
     if failed:
         raise NotConverged(_not_converged(case, kw, steps, failed, nc))
     return ds
-
-
-def _count(n: int, noun: str) -> str:
-    """ "1 figure", "4 figures": the noun agrees with its count."""
-    return f"{n} {noun}" if n == 1 else f"{n} {noun}s"
 
 
 def _not_converged(case, kw, steps, failed, nc) -> str:
@@ -114,7 +110,7 @@ def _not_converged(case, kw, steps, failed, nc) -> str:
     written and what to change."""
     k, r = failed[0]
     which = f"step {k + 1} of {steps}" if steps > 1 else "the solve"
-    more = f" (and {_count(len(failed) - 1, 'more step')})" if len(failed) > 1 else ""
+    more = f" (and {count(len(failed) - 1, 'more step')})" if len(failed) > 1 else ""
     tol = kw["tolerance"]
     parts = [
         f"normal residual {r.residual_normal:.1e}",

@@ -13,6 +13,7 @@ from railcorr.commands import command_line, print_figures
 from railcorr.report import write_report
 from railcorr.summary import sweep_summary
 from railcorr.sweep import check_cluster, load_sweep, sweep
+from railcorr.words import count
 
 
 def sweep_command(
@@ -33,7 +34,7 @@ def sweep_command(
     where = f"the Dask scheduler at {scheduler}" if scheduler else "a local Dask cluster"
     n = len(sw.points)
     console.print(
-        f"[bold]Sweep[/] of {n} {sw.kind.name} point{'s' if n != 1 else ''} over "
+        f"[bold]Sweep[/] of {count(n, f'{sw.kind.name} point')} over "
         f"{', '.join(sw.keys)} on {where}"
     )
     with Progress(

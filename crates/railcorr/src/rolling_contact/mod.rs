@@ -476,21 +476,13 @@ impl TangentialOps {
     ) {
         let ([px, py], [ox, oy]) = (p, o);
         self.o11.apply(px, tmp, nnz);
-        ox.iter_mut()
-            .zip(tmp.iter())
-            .for_each(|(o, t)| *o += sign * t);
+        add_signed(ox, tmp, sign);
         self.o12.apply(py, tmp, nnz);
-        ox.iter_mut()
-            .zip(tmp.iter())
-            .for_each(|(o, t)| *o += sign * t);
+        add_signed(ox, tmp, sign);
         self.o12.apply(px, tmp, nnz);
-        oy.iter_mut()
-            .zip(tmp.iter())
-            .for_each(|(o, t)| *o += sign * t);
+        add_signed(oy, tmp, sign);
         self.o22.apply(py, tmp, nnz);
-        oy.iter_mut()
-            .zip(tmp.iter())
-            .for_each(|(o, t)| *o += sign * t);
+        add_signed(oy, tmp, sign);
     }
 }
 
@@ -503,8 +495,10 @@ fn tangential_kernels(grid: &Grid, m: &Material, shift: f64) -> TangentialKernel
     }
 }
 
-fn coupling_kernel(grid: &Grid, m: &Material, c: Component, shift: f64) -> Kernel {
-    Kernel::new(c, grid, m, shift)
+/// `out += sign tmp`, element by element.
+#[inline]
+fn add_signed(out: &mut [f64], tmp: &[f64], sign: f64) {
+    out.iter_mut().zip(tmp).for_each(|(o, t)| *o += sign * t);
 }
 
 /// A13 and A23 of one offset: the tangential displacement difference due to pressure.
@@ -519,13 +513,9 @@ impl CouplingPair {
     fn add(&mut self, pn: &[f64], s: [&mut [f64]; 2], tmp: &mut [f64], sign: f64, nnz: usize) {
         let [sx, sy] = s;
         self.o13.apply(pn, tmp, nnz);
-        sx.iter_mut()
-            .zip(tmp.iter())
-            .for_each(|(o, t)| *o += sign * t);
+        add_signed(sx, tmp, sign);
         self.o23.apply(pn, tmp, nnz);
-        sy.iter_mut()
-            .zip(tmp.iter())
-            .for_each(|(o, t)| *o += sign * t);
+        add_signed(sy, tmp, sign);
     }
 }
 
@@ -556,10 +546,10 @@ struct CouplingOps {
 
 impl CouplingOps {
     fn new(grid: &Grid, m: &Material, fft_threshold: usize) -> CouplingOps {
-        let k13 = coupling_kernel(grid, m, Component::A13, 0.0);
-        let k23 = coupling_kernel(grid, m, Component::A23, 0.0);
-        let s13 = k13.combined(&coupling_kernel(grid, m, Component::A13, grid.dx), 1.0);
-        let s23 = k23.combined(&coupling_kernel(grid, m, Component::A23, grid.dx), 1.0);
+        let k13 = Kernel::new(Component::A13, grid, m, 0.0);
+        let k23 = Kernel::new(Component::A23, grid, m, 0.0);
+        let s13 = k13.combined(&Kernel::new(Component::A13, grid, m, grid.dx), 1.0);
+        let s23 = k23.combined(&Kernel::new(Component::A23, grid, m, grid.dx), 1.0);
         let n = grid.len();
         CouplingOps {
             grid: *grid,
@@ -600,11 +590,11 @@ impl CouplingOps {
                 step,
                 CouplingPair {
                     o13: InfluenceOperator::new(
-                        coupling_kernel(grid, m, Component::A13, step),
+                        Kernel::new(Component::A13, grid, m, step),
                         fft_threshold,
                     ),
                     o23: InfluenceOperator::new(
-                        coupling_kernel(grid, m, Component::A23, step),
+                        Kernel::new(Component::A23, grid, m, step),
                         fft_threshold,
                     ),
                 },

@@ -101,6 +101,30 @@ pub fn fmt_num(x: f64) -> String {
     }
 }
 
+/// A number with six significant digits and no trailing zeros, as C's and Python's `%g`.
+pub fn fmt_g(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    let sci = format!("{x:.5e}");
+    let (mantissa, exp) = sci.split_once('e').unwrap();
+    let exp: i32 = exp.parse().unwrap();
+    let trim = |s: String| {
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s
+        }
+    };
+    if (-4..6).contains(&exp) {
+        trim(format!("{x:.*}", (5 - exp) as usize))
+    } else {
+        let m = trim(mantissa.to_string());
+        let sign = if exp < 0 { '-' } else { '+' };
+        format!("{m}e{sign}{:02}", exp.abs())
+    }
+}
+
 fn quoted_list(c: &[&str]) -> String {
     c.iter()
         .map(|s| format!("\"{s}\""))
@@ -426,3 +450,27 @@ macro_rules! section {
 }
 
 pub(crate) use section;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_in_messages_read_as_python_g() {
+        // the reference strings are Python's f"{x:g}"
+        for (x, want) in [
+            (98.9 + 1.2, "100.1"),
+            (0.000123456789, "0.000123457"),
+            (1234567.0, "1.23457e+06"),
+            (999999.5, "1e+06"),
+            (1e-5, "1e-05"),
+            (-5.0, "-5"),
+            (10.56, "10.56"),
+            (8.4, "8.4"),
+            (123456.0, "123456"),
+            (0.0, "0"),
+        ] {
+            assert_eq!(fmt_g(x), want, "{x}");
+        }
+    }
+}

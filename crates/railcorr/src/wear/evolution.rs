@@ -21,6 +21,7 @@
 use crate::dynamics::passage::{Passage, PassageOptions, PassageRecord, RunState};
 use crate::dynamics::PassageError;
 use crate::geometry::contact_geometry::WheelsetGeometry;
+use crate::scenario::schema::fmt_g;
 use crate::surface::excitation::Excitation;
 use crate::surface::rail_surface::RailSurface;
 use crate::wear::zone::{
@@ -166,30 +167,6 @@ pub fn wear_zone_crossing(sc: &Scenario, start: Option<f64>, end: Option<f64>) -
         ))
     } else {
         None
-    }
-}
-
-/// A number with six significant digits and no trailing zeros, as C's and Python's `%g`.
-pub fn fmt_g(x: f64) -> String {
-    if x == 0.0 || !x.is_finite() {
-        return format!("{x}");
-    }
-    let sci = format!("{x:.5e}");
-    let (mantissa, exp) = sci.split_once('e').unwrap();
-    let exp: i32 = exp.parse().unwrap();
-    let trim = |s: String| {
-        if s.contains('.') {
-            s.trim_end_matches('0').trim_end_matches('.').to_string()
-        } else {
-            s
-        }
-    };
-    if (-4..6).contains(&exp) {
-        trim(format!("{x:.*}", (5 - exp) as usize))
-    } else {
-        let m = trim(mantissa.to_string());
-        let sign = if exp < 0 { '-' } else { '+' };
-        format!("{m}e{sign}{:02}", exp.abs())
     }
 }
 
@@ -574,25 +551,6 @@ mod tests {
             ..EvolutionOptions::default()
         };
         (sc, opts)
-    }
-
-    #[test]
-    fn numbers_in_messages_read_as_python_g() {
-        // the reference strings are Python's f"{x:g}"
-        for (x, want) in [
-            (98.9 + 1.2, "100.1"),
-            (0.000123456789, "0.000123457"),
-            (1234567.0, "1.23457e+06"),
-            (999999.5, "1e+06"),
-            (1e-5, "1e-05"),
-            (-5.0, "-5"),
-            (10.56, "10.56"),
-            (8.4, "8.4"),
-            (123456.0, "123456"),
-            (0.0, "0"),
-        ] {
-            assert_eq!(fmt_g(x), want, "{x}");
-        }
     }
 
     #[test]

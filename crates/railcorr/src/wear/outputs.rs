@@ -30,6 +30,16 @@ impl WearDims {
             WearDims::Rail => &["rail"],
         }
     }
+
+    /// The shape, on a surface grid of `nx` x `ny` nodes and `nk` rolling steps.
+    pub fn shape(self, nx: usize, ny: usize, nk: usize) -> Vec<usize> {
+        match self {
+            WearDims::WheelSurface => vec![4, nx, ny],
+            WearDims::RailSurface => vec![2, nx, ny],
+            WearDims::WheelPatchZone => vec![4, 2, nk],
+            WearDims::Rail => vec![2],
+        }
+    }
 }
 
 /// One field of a passage's wear.
